@@ -1,0 +1,297 @@
+//! Contacts: one tap or grasp is a `samples x channels` time series `z = {s_k(j)}`
+//! (000 Sec. III), stored sample-major (`values[j * channels + k]`), the same
+//! layout as a C-order `[samples, channels]` array.
+
+use crate::{ClassSpace, CoreError, JointClass, Result};
+
+/// A borrowed contact: `samples x channels` finite values, sample-major.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactRef<'a> {
+    samples: usize,
+    channels: usize,
+    values: &'a [f64],
+}
+
+impl<'a> ContactRef<'a> {
+    /// Wraps `values` (sample-major) as a contact, checking shape and finiteness.
+    pub fn new(samples: usize, channels: usize, values: &'a [f64]) -> Result<Self> {
+        check_values(samples, channels, values)?;
+        Ok(Self {
+            samples,
+            channels,
+            values,
+        })
+    }
+
+    /// Number of time samples `N_samples`.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// Number of channels `N_channels`.
+    pub fn channels(&self) -> usize {
+        self.channels
+    }
+
+    /// All values, sample-major.
+    pub fn values(&self) -> &'a [f64] {
+        self.values
+    }
+
+    /// Value `s_k(j)` of channel `k` at sample `j`.
+    pub fn at(&self, sample: usize, channel: usize) -> f64 {
+        self.values[sample * self.channels + channel]
+    }
+
+    /// Copies into an owned contact.
+    pub fn to_owned(&self) -> Contact {
+        Contact {
+            samples: self.samples,
+            channels: self.channels,
+            values: self.values.to_vec(),
+        }
+    }
+}
+
+fn check_values(samples: usize, channels: usize, values: &[f64]) -> Result<()> {
+    let expected = samples * channels;
+    if values.len() != expected || samples == 0 || channels == 0 {
+        return Err(CoreError::ShapeMismatch {
+            expected,
+            found: values.len(),
+        });
+    }
+    if let Some(pos) = values.iter().position(|v| !v.is_finite()) {
+        return Err(CoreError::NonFiniteSample {
+            sample: pos / channels,
+            channel: pos % channels,
+            value: values[pos],
+        });
+    }
+    Ok(())
+}
+
+/// An owned contact.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Contact {
+    samples: usize,
+    channels: usize,
+    values: Vec<f64>,
+}
+
+impl Contact {
+    /// Builds a contact from sample-major values, checking shape and finiteness.
+    pub fn new(samples: usize, channels: usize, values: Vec<f64>) -> Result<Self> {
+        check_values(samples, channels, &values)?;
+        Ok(Self {
+            samples,
+            channels,
+            values,
+        })
+    }
+
+    /// Borrowed view.
+    pub fn as_ref(&self) -> ContactRef<'_> {
+        ContactRef {
+            samples: self.samples,
+            channels: self.channels,
+            values: &self.values,
+        }
+    }
+
+    /// Number of time samples.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// Number of channels.
+    pub fn channels(&self) -> usize {
+        self.channels
+    }
+
+    /// All values, sample-major.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// Consumes the contact, returning its values.
+    pub fn into_values(self) -> Vec<f64> {
+        self.values
+    }
+}
+
+/// A labelled set of contacts of one shape (a dataset split), stored contiguously.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactSet {
+    samples: usize,
+    channels: usize,
+    values: Vec<f64>,
+    classes: Vec<JointClass>,
+}
+
+impl ContactSet {
+    /// An empty set of contacts of shape `samples x channels`.
+    pub fn empty(samples: usize, channels: usize) -> Self {
+        Self {
+            samples,
+            channels,
+            values: Vec::new(),
+            classes: Vec::new(),
+        }
+    }
+
+    /// Builds a set from contiguous values (`[n, samples, channels]`, C order) and one
+    /// joint class per contact, checking shape and finiteness.
+    pub fn new(
+        samples: usize,
+        channels: usize,
+        values: Vec<f64>,
+        classes: Vec<JointClass>,
+    ) -> Result<Self> {
+        let per = samples * channels;
+        let expected = per * classes.len();
+        if values.len() != expected || per == 0 {
+            return Err(CoreError::ShapeMismatch {
+                expected,
+                found: values.len(),
+            });
+        }
+        if let Some(pos) = values.iter().position(|v| !v.is_finite()) {
+            let within = pos % per;
+            return Err(CoreError::NonFiniteSample {
+                sample: within / channels,
+                channel: within % channels,
+                value: values[pos],
+            });
+        }
+        Ok(Self {
+            samples,
+            channels,
+            values,
+            classes,
+        })
+    }
+
+    /// Appends a contact of class `class`.
+    pub fn push(&mut self, contact: ContactRef<'_>, class: JointClass) -> Result<()> {
+        if contact.samples != self.samples || contact.channels != self.channels {
+            return Err(CoreError::ShapeMismatch {
+                expected: self.samples * self.channels,
+                found: contact.samples * contact.channels,
+            });
+        }
+        self.values.extend_from_slice(contact.values);
+        self.classes.push(class);
+        Ok(())
+    }
+
+    /// Number of contacts.
+    pub fn len(&self) -> usize {
+        self.classes.len()
+    }
+
+    /// Whether the set holds no contact.
+    pub fn is_empty(&self) -> bool {
+        self.classes.is_empty()
+    }
+
+    /// Samples per contact.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// Channels per contact.
+    pub fn channels(&self) -> usize {
+        self.channels
+    }
+
+    /// Contact `t`.
+    pub fn contact(&self, t: usize) -> ContactRef<'_> {
+        let per = self.samples * self.channels;
+        ContactRef {
+            samples: self.samples,
+            channels: self.channels,
+            values: &self.values[t * per..(t + 1) * per],
+        }
+    }
+
+    /// Joint class label of contact `t`.
+    pub fn class(&self, t: usize) -> JointClass {
+        self.classes[t]
+    }
+
+    /// All joint class labels.
+    pub fn classes(&self) -> &[JointClass] {
+        &self.classes
+    }
+
+    /// All values, `[n, samples, channels]` C order.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// Iterates `(contact, class)` pairs.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = (ContactRef<'_>, JointClass)> + '_ {
+        (0..self.len()).map(|t| (self.contact(t), self.classes[t]))
+    }
+
+    /// Indices of the contacts of each joint class of `space` (`result[n]`).
+    pub fn indices_by_class(&self, space: &ClassSpace) -> Vec<Vec<usize>> {
+        let mut by = vec![Vec::new(); space.len()];
+        for (t, c) in self.classes.iter().enumerate() {
+            if let Some(list) = by.get_mut(c.0) {
+                list.push(t);
+            }
+        }
+        by
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contacts_are_sample_major_and_checked() {
+        let c = Contact::new(2, 3, vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]).unwrap();
+        assert_eq!(c.as_ref().at(1, 0), 3.0);
+        assert!(Contact::new(2, 3, vec![0.0; 5]).is_err());
+        let err = Contact::new(2, 2, vec![0.0, 0.0, f64::NAN, 0.0]).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                CoreError::NonFiniteSample {
+                    sample: 1,
+                    channel: 0,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn sets_slice_contacts() {
+        let mut set = ContactSet::empty(1, 2);
+        set.push(
+            Contact::new(1, 2, vec![1.0, 2.0]).unwrap().as_ref(),
+            JointClass(3),
+        )
+        .unwrap();
+        set.push(
+            Contact::new(1, 2, vec![3.0, 4.0]).unwrap().as_ref(),
+            JointClass(1),
+        )
+        .unwrap();
+        assert_eq!(set.len(), 2);
+        assert_eq!(set.contact(1).values(), &[3.0, 4.0]);
+        assert_eq!(set.class(0), JointClass(3));
+        assert!(
+            set.push(
+                Contact::new(2, 1, vec![0.0, 0.0]).unwrap().as_ref(),
+                JointClass(0)
+            )
+            .is_err()
+        );
+    }
+}
