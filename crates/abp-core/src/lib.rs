@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+mod class_move;
 mod class_space;
 mod contact;
 mod error;
@@ -7,6 +8,7 @@ mod identity;
 mod location;
 mod seed;
 
+pub use class_move::{ClassMove, MAX_AXES};
 pub use class_space::{ClassSpace, JointClass};
 pub use contact::{Contact, ContactRef, ContactSet};
 pub use error::{CoreError, Result};

@@ -133,6 +133,13 @@ impl From<LocationGrid> for Vec<LocationAxis> {
 impl LocationGrid {
     /// Builds a grid, checking every axis and that axis names are distinct.
     pub fn new(axes: Vec<LocationAxis>) -> Result<Self> {
+        if axes.len() > crate::MAX_AXES {
+            return Err(CoreError::InvalidAxis {
+                axis: axes[crate::MAX_AXES].name.clone(),
+                field: "location",
+                reason: format!("at most {} location axes are supported", crate::MAX_AXES),
+            });
+        }
         for (a, axis) in axes.iter().enumerate() {
             axis.check()?;
             if axes[..a].iter().any(|other| other.name == axis.name) {
