@@ -1,1 +1,15 @@
 #![doc = include_str!("../README.md")]
+
+mod binning;
+mod error;
+mod io;
+mod likelihood;
+mod matrix;
+mod model;
+mod params;
+mod train;
+
+pub use error::{ModelError, Result};
+pub use matrix::LikelihoodMatrix;
+pub use model::HistogramModel;
+pub use params::{BinRange, DEFAULT_BINS, DEFAULT_EPSILON, HistogramParams, ValidHistogramParams};

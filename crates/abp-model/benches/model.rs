@@ -1,0 +1,79 @@
+//! Benchmarks of the histogram model at SOLID size (paper 000 Sec. IV): 1,000 joint classes
+//! (20 x 10 locations x 5 identities), 50 samples x 12 channels, 100 bins, synthetic data.
+
+use std::hint::black_box;
+
+use abp_core::{ClassSpace, ContactSet, Identity, JointClass, LocationAxis, stream_rng};
+use abp_model::{HistogramModel, HistogramParams};
+use criterion::{Criterion, criterion_group, criterion_main};
+use rand::RngExt;
+
+const SAMPLES: usize = 50;
+const CHANNELS: usize = 12;
+const TAPS_PER_CLASS: usize = 10;
+
+fn space() -> ClassSpace {
+    ClassSpace::new(
+        vec![
+            LocationAxis::new("x", "mm", 0.0, 1.0, 20).unwrap(),
+            LocationAxis::new("y", "mm", 0.0, 0.4, 10).unwrap(),
+        ],
+        Identity::labelled("rod", ["4", "6", "8", "10", "12"]).unwrap(),
+    )
+    .unwrap()
+}
+
+/// `TAPS_PER_CLASS` taps per class: a class-specific peak per channel decaying over
+/// the samples, plus uniform noise.
+fn synthetic(space: &ClassSpace, seed: u64) -> ContactSet {
+    let mut profile_rng = stream_rng(7, &[0]);
+    let peaks: Vec<f64> = (0..space.len() * CHANNELS)
+        .map(|_| profile_rng.random_range(-1.0..1.0))
+        .collect();
+    let mut rng = stream_rng(7, &[seed]);
+    let n_taps = space.len() * TAPS_PER_CLASS;
+    let mut values = Vec::with_capacity(n_taps * SAMPLES * CHANNELS);
+    let mut classes = Vec::with_capacity(n_taps);
+    for t in 0..n_taps {
+        let n = t % space.len();
+        for j in 0..SAMPLES {
+            let shape = (-(j as f64) / 10.0).exp();
+            for k in 0..CHANNELS {
+                values.push(peaks[n * CHANNELS + k] * shape + rng.random_range(-0.2..0.2));
+            }
+        }
+        classes.push(JointClass(n));
+    }
+    ContactSet::new(SAMPLES, CHANNELS, values, classes).unwrap()
+}
+
+fn benches(c: &mut Criterion) {
+    let space = space();
+    let train = synthetic(&space, 1);
+    let test = synthetic(&space, 2);
+    let params = HistogramParams::default().check().unwrap();
+    let model = HistogramModel::train(&space, &train, &params).unwrap();
+
+    c.bench_function("likelihood_matrix 10k taps x 1k classes", |b| {
+        b.iter(|| model.likelihood_matrix(black_box(&test)).unwrap())
+    });
+    let mut out = vec![0.0; model.n_classes()];
+    c.bench_function("log_likelihood one contact x 1k classes", |b| {
+        b.iter(|| {
+            model
+                .log_likelihood_into(black_box(test.contact(17)), &mut out)
+                .unwrap();
+            black_box(&out);
+        })
+    });
+    c.bench_function("train 10k taps x 1k classes", |b| {
+        b.iter(|| HistogramModel::train(&space, black_box(&train), &params).unwrap())
+    });
+}
+
+criterion_group! {
+    name = model;
+    config = Criterion::default().sample_size(10);
+    targets = benches
+}
+criterion_main!(model);
