@@ -1,0 +1,524 @@
+//! Guarded `.npy` reading: the header is checked against the file before any data is read.
+//!
+//! `npyz` parses the header dictionary, but it allocates whatever header length the file
+//! claims and multiplies shape dimensions unchecked, so this module first bounds the header
+//! length by the file length (and by [`MAX_HEADER_LEN`], numpy's own default limit), limits
+//! bracket nesting, and rejects integers whose product would overflow. The data section must
+//! then hold exactly `product(shape) * item_size` bytes, which detects truncation before
+//! anything is allocated for the data.
+
+use std::fs::File;
+use std::io::{BufReader, Cursor, Read};
+use std::path::{Path, PathBuf};
+
+use npyz::{DType, NpyFile, NpyHeader, Order, TypeChar};
+
+use crate::{DataError, Result};
+
+/// Longest header dictionary accepted, in bytes (numpy's default `max_header_size`).
+pub const MAX_HEADER_LEN: usize = 10_000;
+
+/// Deepest bracket nesting accepted in a header (a plain array header nests 2 deep).
+const MAX_HEADER_DEPTH: usize = 8;
+
+/// Scalar element types this crate reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Elem {
+    F32,
+    F64,
+    I32,
+    I64,
+}
+
+impl Elem {
+    fn size(self) -> u64 {
+        match self {
+            Elem::F32 | Elem::I32 => 4,
+            Elem::F64 | Elem::I64 => 8,
+        }
+    }
+}
+
+/// Which family of element types a file may hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Want {
+    /// float32 or float64.
+    Float,
+    /// int32 or int64.
+    Int,
+}
+
+impl Want {
+    fn expected(self) -> &'static str {
+        match self {
+            Want::Float => "float32 or float64 ('<f4', '<f8')",
+            Want::Int => "int32 or int64 ('<i4', '<i8')",
+        }
+    }
+}
+
+/// An `.npy` file whose header passed every check, positioned at its data.
+pub(crate) struct OpenNpy {
+    file: PathBuf,
+    header: NpyHeader,
+    reader: BufReader<File>,
+    elem: Elem,
+}
+
+impl OpenNpy {
+    /// Opens `path`, checks its header and that the data size matches it exactly.
+    pub(crate) fn open(path: &Path, want: Want) -> Result<Self> {
+        let file = path.to_path_buf();
+        let bad = |reason: String| DataError::NpyHeader {
+            file: file.clone(),
+            reason,
+        };
+        let handle = File::open(path).map_err(|e| DataError::io(path, "open", e))?;
+        let len = handle
+            .metadata()
+            .map_err(|e| DataError::io(path, "read metadata of", e))?
+            .len();
+        let mut reader = BufReader::new(handle);
+
+        let mut prefix = vec![0u8; 10];
+        read_header_bytes(&mut reader, &mut prefix, path)?;
+        if &prefix[..6] != b"\x93NUMPY" {
+            return Err(bad("magic string \\x93NUMPY not found".into()));
+        }
+        let header_len = match (prefix[6], prefix[7]) {
+            (1, 0) => u64::from(u16::from_le_bytes([prefix[8], prefix[9]])),
+            (2, 0) | (3, 0) => {
+                let mut rest = [0u8; 2];
+                read_header_bytes(&mut reader, &mut rest, path)?;
+                prefix.extend_from_slice(&rest);
+                u64::from(u32::from_le_bytes([
+                    prefix[8], prefix[9], prefix[10], prefix[11],
+                ]))
+            }
+            (major, minor) => {
+                return Err(bad(format!("unsupported format version {major}.{minor}")));
+            }
+        };
+        if header_len > MAX_HEADER_LEN as u64 {
+            return Err(bad(format!(
+                "header is {header_len} bytes, more than the {MAX_HEADER_LEN} accepted"
+            )));
+        }
+        let data_start = prefix.len() as u64 + header_len;
+        if data_start > len {
+            return Err(bad(format!(
+                "truncated: file is {len} bytes but its header ends at byte {data_start}"
+            )));
+        }
+        let mut text = vec![0u8; header_len as usize];
+        read_header_bytes(&mut reader, &mut text, path)?;
+        guard_header_text(&text).map_err(&bad)?;
+        prefix.extend_from_slice(&text);
+        let header = NpyHeader::from_reader(Cursor::new(prefix)).map_err(|e| bad(e.to_string()))?;
+
+        if header.order() == Order::Fortran {
+            return Err(DataError::FortranOrder { file });
+        }
+        let dtype = header.dtype();
+        let elem = elem_of(&dtype, want).ok_or_else(|| DataError::WrongDtype {
+            file: file.clone(),
+            expected: want.expected(),
+            found: dtype.descr(),
+        })?;
+        let expected_bytes = u128::from(header.len()) * u128::from(elem.size());
+        let found_bytes = len - data_start;
+        let saturate = |b: u128| u64::try_from(b).unwrap_or(u64::MAX);
+        match expected_bytes.cmp(&u128::from(found_bytes)) {
+            std::cmp::Ordering::Greater => Err(DataError::Truncated {
+                file,
+                expected_bytes: saturate(expected_bytes),
+                found_bytes,
+            }),
+            std::cmp::Ordering::Less => Err(DataError::TrailingBytes {
+                file,
+                expected_bytes: saturate(expected_bytes),
+                found_bytes,
+            }),
+            std::cmp::Ordering::Equal => Ok(Self {
+                file,
+                header,
+                reader,
+                elem,
+            }),
+        }
+    }
+
+    /// The array shape.
+    pub(crate) fn shape(&self) -> &[u64] {
+        self.header.shape()
+    }
+
+    /// The dtype as written in the header, e.g. `'<f4'`.
+    pub(crate) fn descr(&self) -> String {
+        self.header.dtype().descr()
+    }
+
+    /// The file path.
+    pub(crate) fn path(&self) -> &Path {
+        &self.file
+    }
+
+    /// Number of elements (fits in memory: the file holds them all).
+    fn count(&self) -> usize {
+        self.header.len() as usize
+    }
+
+    /// Reads all elements as `f64` (float files only).
+    pub(crate) fn read_f64(self) -> Result<Vec<f64>> {
+        let n = self.count();
+        match self.elem {
+            Elem::F64 => self.collect::<f64, f64>(n, |v| v),
+            Elem::F32 => self.collect::<f32, f64>(n, f64::from),
+            Elem::I32 | Elem::I64 => unreachable_kind(&self.file, "float"),
+        }
+    }
+
+    /// Reads all elements as `i64` (integer files only).
+    pub(crate) fn read_i64(self) -> Result<Vec<i64>> {
+        let n = self.count();
+        match self.elem {
+            Elem::I64 => self.collect::<i64, i64>(n, |v| v),
+            Elem::I32 => self.collect::<i32, i64>(n, i64::from),
+            Elem::F32 | Elem::F64 => unreachable_kind(&self.file, "integer"),
+        }
+    }
+
+    fn collect<T: npyz::Deserialize, U>(self, n: usize, conv: impl Fn(T) -> U) -> Result<Vec<U>> {
+        let OpenNpy {
+            file,
+            header,
+            reader,
+            ..
+        } = self;
+        let data = NpyFile::with_header(header, reader)
+            .data::<T>()
+            .map_err(|e| DataError::NpyHeader {
+                file: file.clone(),
+                reason: e.to_string(),
+            })?;
+        let mut out = Vec::with_capacity(n);
+        for value in data {
+            out.push(conv(
+                value.map_err(|e| DataError::io(&file, "read data of", e))?,
+            ));
+        }
+        Ok(out)
+    }
+}
+
+/// The element kind was checked at open time; reaching this is an internal mix-up that
+/// is still reported as an error rather than a panic.
+fn unreachable_kind<T>(file: &Path, kind: &'static str) -> Result<T> {
+    Err(DataError::WrongDtype {
+        file: file.to_path_buf(),
+        expected: kind,
+        found: "another kind".into(),
+    })
+}
+
+fn read_header_bytes(reader: &mut impl Read, buf: &mut [u8], path: &Path) -> Result<()> {
+    reader.read_exact(buf).map_err(|e| match e.kind() {
+        std::io::ErrorKind::UnexpectedEof => DataError::NpyHeader {
+            file: path.to_path_buf(),
+            reason: "truncated: file ends inside the header".into(),
+        },
+        _ => DataError::io(path, "read header of", e),
+    })
+}
+
+/// Rejects header texts that could make the header parser recurse deeply or overflow
+/// while multiplying the shape: every bracket nesting is bounded, and the product of all
+/// decimal integers in the text (a bound on the product of the shape) must fit a `u64`.
+fn guard_header_text(text: &[u8]) -> std::result::Result<(), String> {
+    let mut depth = 0usize;
+    let mut product: u64 = 1;
+    let mut run: Option<u64> = None;
+    for &b in text.iter().chain(std::iter::once(&b' ')) {
+        match b {
+            b'(' | b'[' | b'{' => {
+                depth += 1;
+                if depth > MAX_HEADER_DEPTH {
+                    return Err(format!("brackets nest deeper than {MAX_HEADER_DEPTH}"));
+                }
+            }
+            b')' | b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        if b.is_ascii_digit() {
+            let digit = u64::from(b - b'0');
+            let v = run
+                .unwrap_or(0)
+                .checked_mul(10)
+                .and_then(|v| v.checked_add(digit))
+                .ok_or("an integer in the header does not fit 64 bits")?;
+            run = Some(v);
+        } else if let Some(v) = run.take() {
+            product = product
+                .checked_mul(v.max(1))
+                .ok_or("the shape is too large (its product overflows 64 bits)")?;
+        }
+    }
+    Ok(())
+}
+
+/// The element type of `dtype` if it is a plain scalar of the wanted family.
+fn elem_of(dtype: &DType, want: Want) -> Option<Elem> {
+    let DType::Plain(ts) = dtype else {
+        return None;
+    };
+    match (want, ts.type_char(), ts.size_field()) {
+        (Want::Float, TypeChar::Float, 4) => Some(Elem::F32),
+        (Want::Float, TypeChar::Float, 8) => Some(Elem::F64),
+        (Want::Int, TypeChar::Int, 4) => Some(Elem::I32),
+        (Want::Int, TypeChar::Int, 8) => Some(Elem::I64),
+        _ => None,
+    }
+}
+
+/// Reads a float32 or float64 `.npy` file (C order) as `f64`: `(shape, values)`.
+///
+/// Errors name the file: not an `.npy` file, Fortran order, another dtype, truncated or
+/// with trailing bytes.
+pub fn read_npy_f64(path: &Path) -> Result<(Vec<u64>, Vec<f64>)> {
+    let npy = OpenNpy::open(path, Want::Float)?;
+    let shape = npy.shape().to_vec();
+    Ok((shape, npy.read_f64()?))
+}
+
+/// Reads an int32 or int64 `.npy` file (C order) as `i64`: `(shape, values)`.
+///
+/// Errors as for [`read_npy_f64`].
+pub fn read_npy_i64(path: &Path) -> Result<(Vec<u64>, Vec<i64>)> {
+    let npy = OpenNpy::open(path, Want::Int)?;
+    let shape = npy.shape().to_vec();
+    Ok((shape, npy.read_i64()?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An `.npy` v1.0 file exactly as numpy writes it: header padded with spaces and a
+    /// newline so that the data starts at a multiple of 64 bytes.
+    fn numpy_file(dict: &str, data: &[u8]) -> Vec<u8> {
+        let mut text = dict.as_bytes().to_vec();
+        while !(10 + text.len() + 1).is_multiple_of(64) {
+            text.push(b' ');
+        }
+        text.push(b'\n');
+        let mut out = b"\x93NUMPY\x01\x00".to_vec();
+        out.extend_from_slice(&(text.len() as u16).to_le_bytes());
+        out.extend_from_slice(&text);
+        out.extend_from_slice(data);
+        out
+    }
+
+    fn write_tmp(bytes: &[u8]) -> (tempfile::TempDir, PathBuf) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.npy");
+        std::fs::write(&path, bytes).unwrap();
+        (dir, path)
+    }
+
+    #[test]
+    fn reads_a_numpy_written_f4_array() {
+        let values: Vec<f32> = (0..24).map(|v| v as f32 * 0.5 - 3.0).collect();
+        let data: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+        let bytes = numpy_file(
+            "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3, 4), }",
+            &data,
+        );
+        assert_eq!(bytes.len() % 64, 96 % 64, "data starts 64-aligned");
+        let (_d, path) = write_tmp(&bytes);
+        let (shape, read) = read_npy_f64(&path).unwrap();
+        assert_eq!(shape, vec![2, 3, 4]);
+        let expected: Vec<f64> = values.iter().map(|&v| f64::from(v)).collect();
+        assert_eq!(read, expected);
+    }
+
+    #[test]
+    fn reads_numpy_written_int_arrays_of_both_widths() {
+        let data: Vec<u8> = [3i32, -1, 7].iter().flat_map(|v| v.to_le_bytes()).collect();
+        let bytes = numpy_file(
+            "{'descr': '<i4', 'fortran_order': False, 'shape': (3,), }",
+            &data,
+        );
+        let (_d, path) = write_tmp(&bytes);
+        assert_eq!(read_npy_i64(&path).unwrap(), (vec![3], vec![3, -1, 7]));
+        let data: Vec<u8> = [5i64, 1 << 40]
+            .iter()
+            .flat_map(|v| v.to_be_bytes())
+            .collect();
+        let bytes = numpy_file(
+            "{'descr': '>i8', 'fortran_order': False, 'shape': (1, 2), }",
+            &data,
+        );
+        let (_d, path) = write_tmp(&bytes);
+        assert_eq!(read_npy_i64(&path).unwrap(), (vec![1, 2], vec![5, 1 << 40]));
+    }
+
+    #[test]
+    fn fortran_order_is_rejected() {
+        let bytes = numpy_file(
+            "{'descr': '<f8', 'fortran_order': True, 'shape': (1, 1), }",
+            &[0; 8],
+        );
+        let (_d, path) = write_tmp(&bytes);
+        let err = read_npy_f64(&path).unwrap_err();
+        assert!(
+            matches!(&err, DataError::FortranOrder { file } if *file == path),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn wrong_dtypes_are_rejected_with_the_descr() {
+        let bytes = numpy_file(
+            "{'descr': '<i2', 'fortran_order': False, 'shape': (2,), }",
+            &[0; 4],
+        );
+        let (_d, path) = write_tmp(&bytes);
+        let err = read_npy_f64(&path).unwrap_err();
+        assert!(
+            matches!(&err, DataError::WrongDtype { found, .. } if found == "'<i2'"),
+            "{err}"
+        );
+        let bytes = numpy_file(
+            "{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }",
+            &[0; 8],
+        );
+        let (_d, path) = write_tmp(&bytes);
+        let err = read_npy_i64(&path).unwrap_err();
+        assert!(matches!(&err, DataError::WrongDtype { .. }), "{err}");
+        // Timedeltas are 8-byte integers to npyz; they are not labels.
+        let bytes = numpy_file(
+            "{'descr': '<m8[s]', 'fortran_order': False, 'shape': (1,), }",
+            &[0; 8],
+        );
+        let (_d, path) = write_tmp(&bytes);
+        assert!(matches!(
+            read_npy_i64(&path),
+            Err(DataError::WrongDtype { .. })
+        ));
+    }
+
+    #[test]
+    fn truncation_and_trailing_bytes_are_detected_before_reading() {
+        let dict = "{'descr': '<f8', 'fortran_order': False, 'shape': (2, 2), }";
+        let (_d, path) = write_tmp(&numpy_file(dict, &[0; 31]));
+        let err = read_npy_f64(&path).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                DataError::Truncated {
+                    expected_bytes: 32,
+                    found_bytes: 31,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        let (_d, path) = write_tmp(&numpy_file(dict, &[0; 33]));
+        let err = read_npy_f64(&path).unwrap_err();
+        assert!(matches!(err, DataError::TrailingBytes { .. }), "{err}");
+        // Cut inside the header.
+        let full = numpy_file(dict, &[0; 32]);
+        let (_d, path) = write_tmp(&full[..40]);
+        let err = read_npy_f64(&path).unwrap_err();
+        assert!(
+            matches!(&err, DataError::NpyHeader { reason, .. } if reason.contains("truncated")),
+            "{err}"
+        );
+        let (_d, path) = write_tmp(&full[..5]);
+        assert!(matches!(
+            read_npy_f64(&path),
+            Err(DataError::NpyHeader { .. })
+        ));
+    }
+
+    #[test]
+    fn hostile_headers_are_errors_not_panics_or_huge_allocations() {
+        let huge_shape =
+            "{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 4294967296, 0), }";
+        let (_d, path) = write_tmp(&numpy_file(huge_shape, &[]));
+        let err = read_npy_f64(&path).unwrap_err();
+        assert!(matches!(err, DataError::NpyHeader { .. }), "{err}");
+
+        let big_but_fits =
+            "{'descr': '<f8', 'fortran_order': False, 'shape': (1000000000, 1000), }";
+        let (_d, path) = write_tmp(&numpy_file(big_but_fits, &[0; 16]));
+        let err = read_npy_f64(&path).unwrap_err();
+        assert!(matches!(err, DataError::Truncated { .. }), "{err}");
+
+        let deep = format!(
+            "{{'descr': '<f8', 'fortran_order': False, 'shape': {}1{}, }}",
+            "(".repeat(500),
+            ",)".repeat(500)
+        );
+        let (_d, path) = write_tmp(&numpy_file(&deep, &[0; 8]));
+        assert!(matches!(
+            read_npy_f64(&path),
+            Err(DataError::NpyHeader { .. })
+        ));
+
+        // A header length far beyond the file.
+        let mut bytes = b"\x93NUMPY\x02\x00".to_vec();
+        bytes.extend_from_slice(&u32::MAX.to_le_bytes());
+        bytes.extend_from_slice(b"{'descr'");
+        let (_d, path) = write_tmp(&bytes);
+        assert!(matches!(
+            read_npy_f64(&path),
+            Err(DataError::NpyHeader { .. })
+        ));
+
+        for junk in [
+            &b"not an npy file at all"[..],
+            b"\x93NUMPY\x09\x00\x10\x00{}",
+            b"\x93NUMPY\x01\x00\x04\x00\xff\xfe\xfd\xfc",
+        ] {
+            let (_d, path) = write_tmp(junk);
+            assert!(matches!(
+                read_npy_f64(&path),
+                Err(DataError::NpyHeader { .. })
+            ));
+        }
+        let bytes = numpy_file("{'descr': '<f8', 'shape': (1,), }", &[0; 8]);
+        let (_d, path) = write_tmp(&bytes);
+        assert!(matches!(
+            read_npy_f64(&path),
+            Err(DataError::NpyHeader { .. })
+        ));
+        let bytes = numpy_file(
+            "{'descr': [('a', '<f8')], 'fortran_order': False, 'shape': (1,), }",
+            &[0; 8],
+        );
+        let (_d, path) = write_tmp(&bytes);
+        assert!(matches!(
+            read_npy_f64(&path),
+            Err(DataError::WrongDtype { .. })
+        ));
+        let minus_chain = format!(
+            "{{'descr': '<f8', 'fortran_order': False, 'shape': ({}1,), }}",
+            "-".repeat(4001)
+        );
+        let (_d, path) = write_tmp(&numpy_file(&minus_chain, &[0; 8]));
+        assert!(read_npy_f64(&path).is_err());
+    }
+
+    #[test]
+    fn missing_file_is_an_io_error_naming_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("nope.npy");
+        let err = read_npy_f64(&path).unwrap_err();
+        assert!(
+            matches!(&err, DataError::Io { file, .. } if *file == path),
+            "{err}"
+        );
+        assert!(err.to_string().contains("nope.npy"));
+    }
+}

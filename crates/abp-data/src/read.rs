@@ -1,0 +1,65 @@
+//! Reading a dataset directory, checking everything against the manifest.
+
+use std::path::Path;
+
+use abp_core::{ClassSpace, ContactSet};
+
+use crate::npy_read::{OpenNpy, Want};
+use crate::validate::{
+    check_finite, check_labels_shape, check_lengths, check_no_empty, check_taps_shape,
+    counts_per_class, decode_labels,
+};
+use crate::{Dataset, MANIFEST_FILE, Manifest, Result, Split};
+
+impl Dataset {
+    /// Reads and checks the dataset in `dir` (layout in `docs/dataset-format.md`).
+    ///
+    /// Every error names the file and what is wrong: a missing, unparsable or invalid
+    /// manifest; an array that is not `.npy`, truncated, Fortran-ordered, of the wrong
+    /// dtype, rank or shape; a label out of range (row, column, axis); taps and labels of
+    /// different lengths; a NaN or infinite sample (tap, sample, channel); or a joint class
+    /// without training taps (see the empty-class policy on [`Dataset`]).
+    pub fn read(dir: &Path) -> Result<Dataset> {
+        let manifest_file = dir.join(MANIFEST_FILE);
+        let manifest = Manifest::read(&manifest_file)?;
+        let space = manifest.check(&manifest_file)?;
+        let train = read_split(dir, Split::Train, &manifest, &space)?;
+        check_no_empty(
+            &Split::Train.labels_file(dir),
+            &space,
+            &counts_per_class(&space, train.classes()),
+        )?;
+        let test = read_split(dir, Split::Test, &manifest, &space)?;
+        Ok(Dataset {
+            manifest,
+            space,
+            train,
+            test,
+        })
+    }
+}
+
+/// Reads one split's taps and labels; shapes are checked before any data is read.
+pub(crate) fn read_split(
+    dir: &Path,
+    split: Split,
+    manifest: &Manifest,
+    space: &ClassSpace,
+) -> Result<ContactSet> {
+    let labels_file = split.labels_file(dir);
+    let taps_file = split.taps_file(dir);
+    let labels = OpenNpy::open(&labels_file, Want::Int)?;
+    check_labels_shape(&labels_file, labels.shape(), space)?;
+    let taps = OpenNpy::open(&taps_file, Want::Float)?;
+    check_taps_shape(&taps_file, taps.shape(), manifest)?;
+    check_lengths(&taps_file, taps.shape()[0], &labels_file, labels.shape()[0])?;
+    let classes = decode_labels(&labels_file, space, &labels.read_i64()?)?;
+    let values = taps.read_f64()?;
+    check_finite(&taps_file, &values, manifest.samples, manifest.channels)?;
+    Ok(ContactSet::new(
+        manifest.samples,
+        manifest.channels,
+        values,
+        classes,
+    )?)
+}
