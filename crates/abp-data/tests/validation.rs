@@ -6,11 +6,23 @@ use std::fs;
 use std::path::Path;
 
 use abp_core::{ContactSet, JointClass};
-use abp_data::{DataError, Dataset, MANIFEST_FILE, Split, TapDtype, write_npy_f64, write_npy_i64};
+use abp_data::{
+    DataError, Dataset, MANIFEST_FILE, Split, TapDtype, inspect, write_npy_f64, write_npy_i64,
+};
 use common::{dataset, manifest, write_raw, written};
 
+/// The error of `Dataset::read`, which `inspect` must report too.
 fn read_err(dir: &Path) -> DataError {
-    Dataset::read(dir).expect_err("dataset should be rejected")
+    let err = Dataset::read(dir).expect_err("dataset should be rejected");
+    let report = inspect(dir);
+    assert!(
+        report
+            .problems
+            .iter()
+            .any(|p| p.to_string() == err.to_string()),
+        "inspect missed `{err}`:\n{report}"
+    );
+    err
 }
 
 /// Asserts the error names `file` both structurally and in its message.
