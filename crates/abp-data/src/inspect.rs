@@ -288,8 +288,12 @@ fn inspect_split(dir: &Path, split: Split, report: &mut InspectReport) -> SplitR
     out
 }
 
-/// Per-channel statistics over the finite values of a `[n, samples, channels]` array.
+/// Per-channel statistics over the finite values of a `[n, samples, channels]` array
+/// (none without values, so a header's channel count alone never sizes an allocation).
 fn channel_stats(values: &[f64], channels: usize) -> Vec<ChannelStats> {
+    if values.is_empty() {
+        return Vec::new();
+    }
     let mut stats = vec![
         ChannelStats {
             min: f64::INFINITY,
@@ -299,9 +303,6 @@ fn channel_stats(values: &[f64], channels: usize) -> Vec<ChannelStats> {
         };
         channels
     ];
-    if channels == 0 {
-        return stats;
-    }
     let mut sums = vec![0.0; channels];
     for row in values.chunks_exact(channels) {
         for ((s, sum), &v) in stats.iter_mut().zip(&mut sums).zip(row) {

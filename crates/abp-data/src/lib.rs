@@ -20,7 +20,7 @@ pub use error::{DataError, Result};
 pub use inspect::{
     ChannelStats, CountStats, InspectReport, MAX_PROBLEMS_PER_FILE, SplitReport, inspect,
 };
-pub use manifest::{MANIFEST_FILE, Manifest};
+pub use manifest::{MANIFEST_FILE, MAX_JOINT_CLASSES, Manifest};
 pub use npy_read::{MAX_HEADER_LEN, read_npy_f64, read_npy_i64};
 pub use npy_write::{write_npy_f32, write_npy_f64, write_npy_i64};
 pub use split::{LABELS_FILE, Split, TAPS_FILE};

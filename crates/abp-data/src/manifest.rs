@@ -11,6 +11,10 @@ use crate::{DataError, Result};
 /// File name of the manifest inside a dataset directory.
 pub const MANIFEST_FILE: &str = "manifest.ron";
 
+/// Most joint classes a manifest may describe (`2^26`, about 67 million): a bound that keeps
+/// per-class tables allocatable and class counts from overflowing.
+pub const MAX_JOINT_CLASSES: usize = 1 << 26;
+
 /// The manifest of a dataset (`manifest.ron`, RON, unknown fields are an error).
 ///
 /// | Field | Type | Meaning | Range |
@@ -19,7 +23,7 @@ pub const MANIFEST_FILE: &str = "manifest.ron";
 /// | `channels` | integer | sensor channels per sample | `>= 1` |
 /// | `samples` | integer | time samples per tap | `>= 1` |
 /// | `sample_rate_hz` | float | sampling rate of the time series | finite, `> 0` |
-/// | `location` | list of axes | location grid, first axis slowest (may be empty) | see [`LocationAxis`] |
+/// | `location` | list of axes | location grid, first axis slowest (may be empty) | see [`LocationAxis`]; at most [`MAX_JOINT_CLASSES`] joint classes |
 /// | `identity` | identity | identity classes | see [`Identity`] |
 /// | `description` | `Option<String>` | free text | optional |
 /// | `sensor` | `Option<String>` | sensor description | optional |
@@ -76,6 +80,25 @@ impl Manifest {
             return Err(bad(
                 "sample_rate_hz",
                 format!("must be finite and > 0, got {}", self.sample_rate_hz),
+            ));
+        }
+        if self.samples.checked_mul(self.channels).is_none() {
+            return Err(bad(
+                "samples",
+                format!("times `channels` ({}) overflows", self.channels),
+            ));
+        }
+        let joint = self
+            .location
+            .iter()
+            .try_fold(self.identity.labels.len().max(1), |acc, axis| {
+                acc.checked_mul(axis.classes.max(1))
+            })
+            .filter(|&n| n <= MAX_JOINT_CLASSES);
+        if joint.is_none() {
+            return Err(bad(
+                "location",
+                format!("and `identity` describe more than {MAX_JOINT_CLASSES} joint classes"),
             ));
         }
         ClassSpace::new(self.location.clone(), self.identity.clone()).map_err(|source| {
@@ -231,6 +254,50 @@ mod tests {
                 "{to}: {err}"
             );
         }
+    }
+
+    #[test]
+    fn absurd_sizes_are_errors_not_overflows() {
+        let err = parse(&SOLID.replace("classes: 20", "classes: 10000000000")).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                DataError::ManifestField {
+                    field: "location",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        let huge = format!("classes: {}", usize::MAX);
+        let err = parse(
+            &SOLID
+                .replace("classes: 20", &huge)
+                .replace("classes: 10", &huge),
+        )
+        .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                DataError::ManifestField {
+                    field: "location",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        let err =
+            parse(&SOLID.replace("samples: 50", &format!("samples: {}", usize::MAX))).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                DataError::ManifestField {
+                    field: "samples",
+                    ..
+                }
+            ),
+            "{err}"
+        );
     }
 
     #[test]
