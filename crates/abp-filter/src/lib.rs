@@ -1,1 +1,14 @@
 #![doc = include_str!("../README.md")]
+
+mod belief;
+mod decision;
+mod error;
+mod exp;
+mod kernel;
+mod marginal;
+mod shift;
+mod update;
+
+pub use belief::Belief;
+pub use decision::{move_decision, stop_decision};
+pub use error::{FilterError, Result};

@@ -1,0 +1,126 @@
+//! Criterion benches of the filter hot paths on the paper 000 task size
+//! (20 x 10 locations x 5 identities = 1,000 joint classes).
+
+use std::hint::black_box;
+
+use abp_core::{ClassMove, ClassSpace, Identity, LocationAxis};
+use abp_filter::{Belief, move_decision, stop_decision};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn space() -> ClassSpace {
+    ClassSpace::new(
+        vec![
+            LocationAxis::new("x", "mm", 0.0, 1.0, 20).unwrap(),
+            LocationAxis::new("y", "mm", 0.0, 0.4, 10).unwrap(),
+        ],
+        Identity::labelled("rod", ["4", "6", "8", "10", "12"]).unwrap(),
+    )
+    .unwrap()
+}
+
+/// A deterministic log-likelihood row in `[-15, 0]` peaked around one class.
+fn row(n: usize, peak: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| {
+            let d = k.abs_diff(peak) as f64;
+            -(d * 0.05).min(12.0) - 3.0 * (0.5 + 0.5 * (k as f64 * 1.7).sin())
+        })
+        .collect()
+}
+
+fn linear(ll: &[f64]) -> Vec<f64> {
+    let max = ll.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    ll.iter().map(|v| (v - max).exp()).collect()
+}
+
+fn benches(c: &mut Criterion) {
+    let s = space();
+    let n = s.len();
+    let ll = row(n, 517);
+    let lik = linear(&ll);
+    // A mid-trial belief: a few contacts in.
+    let mut mid = Belief::uniform(&s);
+    for peak in [480, 530, 505] {
+        mid.update_log(&row(n, peak)).unwrap();
+    }
+    // A late-trial belief: many contacts, tiny (possibly subnormal) entries.
+    let mut late = mid.clone();
+    for _ in 0..40 {
+        late.update_log(&ll).unwrap();
+    }
+
+    // The benches below keep one belief and alternate a row with its inverse
+    // (or a move with its reverse), so the state stays a realistic mid-trial
+    // belief and nothing is allocated or cloned inside the timed loop.
+    // Each timed iteration is therefore TWO updates (or two shifts).
+    let inv_ll: Vec<f64> = ll.iter().map(|v| -v).collect();
+    let inv_lik = linear(&inv_ll);
+
+    let mut g = c.benchmark_group("update_1000_x2");
+    let mut belief = mid.clone();
+    g.bench_function("log", |b| {
+        b.iter(|| {
+            belief.update_log(black_box(&ll)).unwrap();
+            belief.update_log(black_box(&inv_ll)).unwrap()
+        })
+    });
+    let mut belief = mid.clone();
+    g.bench_function("lik", |b| {
+        b.iter(|| {
+            belief.update_lik(black_box(&lik)).unwrap();
+            belief.update_lik(black_box(&inv_lik)).unwrap()
+        })
+    });
+    let mut belief = late.clone();
+    g.bench_function("lik_late_trial", |b| {
+        b.iter(|| {
+            belief.update_lik(black_box(&lik)).unwrap();
+            belief.update_lik(black_box(&inv_lik)).unwrap()
+        })
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("marginals_1000");
+    let mut loc = vec![0.0; s.n_loc()];
+    let mut id = vec![0.0; s.n_id()];
+    g.bench_function("location_into", |b| {
+        b.iter(|| black_box(&mid).location_marginal_into(&mut loc).unwrap())
+    });
+    g.bench_function("identity_into", |b| {
+        b.iter(|| black_box(&mid).identity_marginal_into(&mut id).unwrap())
+    });
+    g.bench_function("map_location", |b| {
+        b.iter(|| black_box(&mid).map_location())
+    });
+    g.bench_function("map_identity", |b| {
+        b.iter(|| black_box(&mid).map_identity())
+    });
+    g.bench_function("both_marginals_and_decisions", |b| {
+        b.iter(|| {
+            mid.location_marginal_into(&mut loc).unwrap();
+            mid.identity_marginal_into(&mut id).unwrap();
+            (
+                stop_decision(&id, black_box(0.9)),
+                move_decision(&loc, black_box(0.0)),
+            )
+        })
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("shift_1000");
+    let mv = ClassMove::new(&[3, -2]).unwrap();
+    let back = mv.reversed();
+    let mut belief = mid.clone();
+    g.bench_function("shift_2d_x2", |b| {
+        b.iter(|| {
+            belief.shift(black_box(&mv)).unwrap();
+            belief.shift(black_box(&back)).unwrap()
+        })
+    });
+    let mut belief = mid.clone();
+    g.bench_function("reset", |b| b.iter(|| black_box(&mut belief).reset()));
+    g.finish();
+}
+
+criterion_group!(filter, benches);
+criterion_main!(filter);

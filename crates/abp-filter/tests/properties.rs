@@ -1,0 +1,239 @@
+//! Property tests of the public filter API: the invariants paper 000 Eqs. (3)-(10) promise.
+
+use abp_core::{ClassMove, ClassSpace, Identity, LocationAxis};
+use abp_filter::{Belief, move_decision, stop_decision};
+use proptest::prelude::*;
+
+const TOL: f64 = 1e-12;
+
+fn space(classes: &[usize], n_id: usize) -> ClassSpace {
+    let axes = classes
+        .iter()
+        .enumerate()
+        .map(|(a, &c)| LocationAxis::new(format!("a{a}"), "mm", 0.0, 1.0, c).unwrap())
+        .collect();
+    let labels: Vec<String> = (0..n_id).map(|i| format!("w{i}")).collect();
+    ClassSpace::new(axes, Identity::labelled("id", labels).unwrap()).unwrap()
+}
+
+/// A class space (0-3 axes of 1-6 classes, 1-4 identities) with `rows` log-likelihood
+/// rows and `moves` moves for it.
+fn case(
+    rows: usize,
+    moves: usize,
+) -> impl Strategy<Value = (ClassSpace, Vec<Vec<f64>>, Vec<ClassMove>)> {
+    (prop::collection::vec(1usize..=6, 0..=3), 1usize..=4).prop_flat_map(move |(classes, n_id)| {
+        let s = space(&classes, n_id);
+        let n = s.len();
+        let k = classes.len();
+        (
+            Just(s),
+            prop::collection::vec(prop::collection::vec(-60.0f64..5.0, n), rows),
+            prop::collection::vec(
+                prop::collection::vec(-7i64..=7, k).prop_map(|d| ClassMove::new(&d).unwrap()),
+                moves,
+            ),
+        )
+    })
+}
+
+fn assert_normalised(b: &Belief) -> Result<(), TestCaseError> {
+    prop_assert!(
+        b.probs().iter().all(|p| p.is_finite() && *p >= 0.0),
+        "{:?}",
+        b.probs()
+    );
+    let total: f64 = b.probs().iter().sum();
+    prop_assert!((total - 1.0).abs() < TOL, "sum {total}");
+    Ok(())
+}
+
+fn assert_close(a: &[f64], b: &[f64]) -> Result<(), TestCaseError> {
+    prop_assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        prop_assert!((x - y).abs() < TOL, "{:?} vs {:?}", a, b);
+    }
+    Ok(())
+}
+
+/// Reference shift written straight from Eq. (10), one joint entry at a time.
+fn naive_shift(s: &ClassSpace, p: &[f64], mv: &ClassMove) -> Vec<f64> {
+    let grid = s.location();
+    let fill = 1.0 / s.len() as f64;
+    let mut out = vec![0.0; s.len()];
+    for l in 0..s.n_loc() {
+        let src: Option<Vec<usize>> = grid
+            .coords(l)
+            .iter()
+            .zip(mv.deltas())
+            .zip(grid.axes())
+            .map(|((&c, &d), axis)| {
+                let s = c as i64 - d;
+                (0..axis.classes as i64).contains(&s).then_some(s as usize)
+            })
+            .collect();
+        for i in 0..s.n_id() {
+            out[s.joint(l, i).0] = match &src {
+                Some(c) => p[s.joint(grid.flat(c).unwrap(), i).0],
+                None => fill,
+            };
+        }
+    }
+    let total: f64 = out.iter().sum();
+    out.iter().map(|x| x / total).collect()
+}
+
+proptest! {
+    #[test]
+    fn belief_stays_normalised_through_updates_and_shifts((s, rows, moves) in case(6, 6)) {
+        let mut b = Belief::uniform(&s);
+        for (row, mv) in rows.iter().zip(&moves) {
+            b.update_log(row).unwrap();
+            assert_normalised(&b)?;
+            b.shift(mv).unwrap();
+            assert_normalised(&b)?;
+        }
+    }
+
+    #[test]
+    fn update_is_bayes_rule((s, rows, _) in case(2, 0)) {
+        let mut b = Belief::uniform(&s);
+        b.update_log(&rows[0]).unwrap();
+        let prior = b.probs().to_vec();
+        let log_evidence = b.update_log(&rows[1]).unwrap();
+        let joint: Vec<f64> = prior.iter().zip(&rows[1]).map(|(p, l)| p * l.exp()).collect();
+        let evidence: f64 = joint.iter().sum();
+        let want: Vec<f64> = joint.iter().map(|j| j / evidence).collect();
+        assert_close(b.probs(), &want)?;
+        prop_assert!((log_evidence - evidence.ln()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn marginals_agree_with_the_joint((s, rows, _) in case(2, 0)) {
+        let mut b = Belief::uniform(&s);
+        for row in &rows {
+            b.update_log(row).unwrap();
+        }
+        let (loc, id) = (b.location_marginal(), b.identity_marginal());
+        prop_assert!((loc.iter().sum::<f64>() - 1.0).abs() < TOL);
+        prop_assert!((id.iter().sum::<f64>() - 1.0).abs() < TOL);
+        for l in 0..s.n_loc() {
+            let want: f64 = (0..s.n_id()).map(|i| b.prob(l, i).unwrap()).sum();
+            prop_assert!((loc[l] - want).abs() < TOL);
+        }
+        for i in 0..s.n_id() {
+            let want: f64 = (0..s.n_loc()).map(|l| b.prob(l, i).unwrap()).sum();
+            prop_assert!((id[i] - want).abs() < TOL);
+        }
+        let max = |m: &[f64]| m.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        prop_assert_eq!(loc[b.map_location()], max(&loc));
+        prop_assert_eq!(id[b.map_identity()], max(&id));
+        let n = b.map_joint();
+        prop_assert_eq!(b.probs()[n.0], max(b.probs()));
+    }
+
+    #[test]
+    fn update_order_does_not_matter((s, rows, _) in case(2, 0)) {
+        let (mut ab, mut ba) = (Belief::uniform(&s), Belief::uniform(&s));
+        ab.update_log(&rows[0]).unwrap();
+        ab.update_log(&rows[1]).unwrap();
+        ba.update_log(&rows[1]).unwrap();
+        ba.update_log(&rows[0]).unwrap();
+        assert_close(ab.probs(), ba.probs())?;
+    }
+
+    #[test]
+    fn constant_row_leaves_the_belief_unchanged((s, rows, _) in case(1, 0), c in -700.0f64..700.0) {
+        let mut b = Belief::uniform(&s);
+        b.update_log(&rows[0]).unwrap();
+        let before = b.probs().to_vec();
+        let lm = b.update_log(&vec![c; s.len()]).unwrap();
+        assert_close(b.probs(), &before)?;
+        prop_assert!((lm - c).abs() < 1e-9 * c.abs().max(1.0));
+        b.update_lik(&vec![c.exp().max(1e-300); s.len()]).unwrap();
+        assert_close(b.probs(), &before)?;
+    }
+
+    #[test]
+    fn linear_update_equals_log_update((s, rows, _) in case(3, 0)) {
+        let (mut a, mut b) = (Belief::uniform(&s), Belief::uniform(&s));
+        for row in &rows {
+            let max = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let lik: Vec<f64> = row.iter().map(|v| (v - max).exp()).collect();
+            let la = a.update_log(row).unwrap();
+            let lb = b.update_lik(&lik).unwrap();
+            assert_close(a.probs(), b.probs())?;
+            prop_assert!((la - (lb + max)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn zero_shift_is_the_identity((s, rows, _) in case(1, 0)) {
+        let mut b = Belief::uniform(&s);
+        b.update_log(&rows[0]).unwrap();
+        let before = b.clone();
+        b.shift(&ClassMove::zero(s.location().n_axes())).unwrap();
+        prop_assert_eq!(b, before);
+    }
+
+    #[test]
+    fn shift_matches_eq_10_reference((s, rows, moves) in case(1, 1)) {
+        let mut b = Belief::uniform(&s);
+        b.update_log(&rows[0]).unwrap();
+        let want = naive_shift(&s, b.probs(), &moves[0]);
+        b.shift(&moves[0]).unwrap();
+        assert_close(b.probs(), &want)?;
+    }
+
+    #[test]
+    fn shift_and_unshift_keep_interior_ratios((s, rows, moves) in case(1, 1)) {
+        let mv = moves[0];
+        let mut b = Belief::uniform(&s);
+        b.update_log(&rows[0]).unwrap();
+        let before = b.probs().to_vec();
+        b.shift(&mv).unwrap();
+        b.shift(&mv.reversed()).unwrap();
+        let grid = s.location();
+        // Entries whose location l also has l + Δ inside the grid went out and came back.
+        let interior: Vec<usize> = (0..s.len())
+            .filter(|&n| {
+                let l = s.loc_of(abp_core::JointClass(n));
+                grid.coords(l).iter().zip(mv.deltas()).zip(grid.axes()).all(|((&c, &d), axis)| {
+                    (0..axis.classes as i64).contains(&(c as i64 + d))
+                })
+            })
+            .collect();
+        prop_assume!(!interior.is_empty());
+        let mass = |p: &[f64]| interior.iter().map(|&n| p[n]).sum::<f64>();
+        let (m0, m1) = (mass(&before), mass(b.probs()));
+        for &n in &interior {
+            prop_assert!((before[n] / m0 - b.probs()[n] / m1).abs() < TOL);
+        }
+    }
+
+    #[test]
+    fn decisions_fire_iff_the_max_marginal_exceeds_the_threshold(
+        (s, rows, _) in case(1, 0),
+        theta in 0.0f64..=1.0,
+    ) {
+        let mut b = Belief::uniform(&s);
+        b.update_log(&rows[0]).unwrap();
+        let (loc, id) = (b.location_marginal(), b.identity_marginal());
+        let max = |m: &[f64]| m.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        match stop_decision(&id, theta) {
+            Some(i) => {
+                prop_assert!(max(&id) > theta);
+                prop_assert_eq!(i, b.map_identity());
+            }
+            None => prop_assert!(max(&id) <= theta),
+        }
+        match move_decision(&loc, theta) {
+            Some(l) => {
+                prop_assert!(max(&loc) > theta);
+                prop_assert_eq!(l, b.map_location());
+            }
+            None => prop_assert!(max(&loc) <= theta),
+        }
+        prop_assert_eq!(move_decision(&loc, 0.0), Some(b.map_location()));
+    }
+}
