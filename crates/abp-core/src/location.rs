@@ -150,11 +150,18 @@ impl LocationGrid {
                 });
             }
         }
+        let len = axes
+            .iter()
+            .try_fold(1usize, |acc, a| acc.checked_mul(a.classes))
+            .ok_or_else(|| CoreError::InvalidAxis {
+                axis: axes.last().map(|a| a.name.clone()).unwrap_or_default(),
+                field: "classes",
+                reason: "the product of class counts over the axes overflows".into(),
+            })?;
         let mut strides = vec![1; axes.len()];
         for a in (0..axes.len().saturating_sub(1)).rev() {
             strides[a] = strides[a + 1] * axes[a + 1].classes;
         }
-        let len = axes.iter().map(|a| a.classes).product();
         Ok(Self { axes, strides, len })
     }
 
@@ -300,6 +307,22 @@ mod tests {
         let err = LocationGrid::new(vec![x.clone(), x]).unwrap_err();
         assert!(
             matches!(err, CoreError::InvalidAxis { field: "name", .. }),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn overflowing_grids_are_errors() {
+        let big = |n: &str| LocationAxis::new(n, "mm", 0.0, 1.0, usize::MAX / 2).unwrap();
+        let err = LocationGrid::new(vec![big("x"), big("y")]).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                CoreError::InvalidAxis {
+                    field: "classes",
+                    ..
+                }
+            ),
             "{err}"
         );
     }
