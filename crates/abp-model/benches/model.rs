@@ -57,6 +57,11 @@ fn benches(c: &mut Criterion) {
     c.bench_function("likelihood_matrix 10k taps x 1k classes", |b| {
         b.iter(|| model.likelihood_matrix(black_box(&test)).unwrap())
     });
+    faer::set_global_parallelism(faer::Par::Seq);
+    c.bench_function("likelihood_matrix 10k taps x 1k classes, one thread", |b| {
+        b.iter(|| model.likelihood_matrix(black_box(&test)).unwrap())
+    });
+    faer::set_global_parallelism(faer::Par::rayon(0));
     let mut out = vec![0.0; model.n_classes()];
     c.bench_function("log_likelihood one contact x 1k classes", |b| {
         b.iter(|| {

@@ -3,13 +3,13 @@
 
 use abp_core::ContactSet;
 use faer::linalg::matmul::matmul;
-use faer::{Accum, MatMut, MatRef, Par};
+use faer::{Accum, MatMut, MatRef};
 
 use crate::{HistogramModel, ModelError, Result};
 
 /// Bin-count rows per block of the matrix product (bounds the scratch to
-/// `BLOCK_ROWS * channels * bins` values, ~10 MB for 12 channels x 100 bins).
-const BLOCK_ROWS: usize = 1024;
+/// `BLOCK_ROWS * channels * bins` values, ~20 MB for 12 channels x 100 bins).
+const BLOCK_ROWS: usize = 2048;
 
 /// A row-major `[rows, cols]` matrix of log-likelihoods: row `t` holds
 /// `log P(z_t | c_n)` of contact `t` for every joint class `n` (class-space order,
@@ -72,8 +72,14 @@ impl HistogramModel {
     ///
     /// Computed as `counts x table / (samples * channels)`: the per-contact bin-count matrix
     /// `[contacts, channels*bins]` times the log-probability table `[channels*bins, classes]`,
-    /// one faer matrix product (rayon-parallel) per block of 1024 contacts.
-    /// Row `t` equals [`HistogramModel::log_likelihood`] of contact `t` up to rounding.
+    /// one faer matrix product per block of 2048 contacts. The product runs with faer's
+    /// global parallelism (`faer::get_global_parallelism()`, rayon over all threads by
+    /// default; set `faer::set_global_parallelism(faer::Par::Seq)` when calling from inside
+    /// an outer parallel loop). Row `t` equals [`HistogramModel::log_likelihood`] of contact
+    /// `t` up to rounding.
+    ///
+    /// # Panics
+    /// If faer's global parallelism was disabled with `faer::disable_global_parallelism()`.
     ///
     /// # Errors
     /// [`ModelError::ShapeMismatch`] when the set's samples or channels differ from the model's.
@@ -85,6 +91,7 @@ impl HistogramModel {
         let per = self.samples * channels;
         let alpha = 1.0 / per as f64;
         let table = MatRef::from_row_major_slice(&self.log_table, width, n);
+        let par = faer::get_global_parallelism();
 
         let mut data = vec![0.0; set.len() * n];
         let mut counts = vec![0.0; BLOCK_ROWS.min(set.len()) * width];
@@ -107,7 +114,7 @@ impl HistogramModel {
                 MatRef::from_row_major_slice(counts, rows, width),
                 table,
                 alpha,
-                Par::rayon(0),
+                par,
             );
         }
         Ok(LikelihoodMatrix {

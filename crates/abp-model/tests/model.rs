@@ -368,3 +368,36 @@ fn many_bins_use_several_count_chunks() {
         }
     }
 }
+
+#[test]
+fn batch_spans_several_product_blocks() {
+    // 4,500 contacts cover more than two 2,048-row blocks of the matrix product.
+    let space = space(3, 1);
+    let values: Vec<f64> = (0..30).map(|i| f64::from(i) * 0.61 % 4.0).collect();
+    let classes = (0..15).map(|t| JointClass(t % 3)).collect();
+    let train = ContactSet::new(2, 1, values, classes).unwrap();
+    let model =
+        HistogramModel::train(&space, &train, &params(6, 1e-2, BinRange::PerChannel)).unwrap();
+    let taps = 4500;
+    let test_values: Vec<f64> = (0..2 * taps)
+        .map(|i| (i as f64 * 0.37).sin() * 2.5 + 2.0)
+        .collect();
+    let test = ContactSet::new(2, 1, test_values, vec![JointClass(0); taps]).unwrap();
+    let matrix = model.likelihood_matrix(&test).unwrap();
+    assert_eq!(matrix.as_slice().len(), taps * 3);
+    for t in (0..taps)
+        .step_by(7)
+        .chain([2047, 2048, 4095, 4096, taps - 1])
+    {
+        let literal = direct(&model, test.contact(t).values());
+        for n in 0..3 {
+            assert!(
+                (matrix.row(t)[n] - literal[n]).abs() < 1e-9,
+                "tap {t} class {n}"
+            );
+        }
+    }
+    let rows = matrix.rows();
+    let data = matrix.into_vec();
+    assert_eq!(data.len(), rows * 3);
+}
