@@ -86,7 +86,9 @@ impl LocationAxis {
 
     /// Class whose interval holds `value`, or `None` outside the axis.
     pub fn class_of(&self, value: f64) -> Option<usize> {
-        let rel = (value - self.origin) / self.step;
+        // A relative tolerance keeps values on a class boundary (1.2 mm / 0.4 mm =
+        // 2.9999999999999996) in the class they start.
+        let rel = (value - self.origin) / self.step + 1e-9;
         if !rel.is_finite() || rel < 0.0 {
             return None;
         }
@@ -281,6 +283,8 @@ mod tests {
         assert_eq!(g.class_of(&[10.0, 1.0]), Some(g.flat(&[10, 2]).unwrap()));
         assert_eq!(g.class_of(&[20.0, 1.0]), None);
         assert_eq!(g.class_of(&[-0.1, 1.0]), None);
+        assert_eq!(g.axes()[1].class_of(1.2), Some(3));
+        assert_eq!(g.axes()[1].class_of(-1e-12), Some(0));
         assert_eq!(g.axes()[1].nearest_class(3.9), 9);
         assert_eq!(g.axes()[1].nearest_class(-3.0), 0);
     }
