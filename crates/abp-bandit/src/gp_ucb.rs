@@ -14,16 +14,19 @@ use crate::{ArmGrid, BanditError, Learner, Result, Valid};
 /// |---|---|---|---|
 /// | `prior_mean` | 0.0 | prior mean reward of every arm | finite |
 /// | `offset_std` | 5.0 | prior std of an offset shared by all arms (unknown overall reward level) | finite, `>= 0` |
-/// | `signal_std` | 2.0 | prior std of the smooth arm-to-arm variation | finite, `> 0` |
-/// | `row_length` | 2.0 | kernel length scale along rows (e.g. threshold index), in cells | finite, `> 0` |
-/// | `col_length` | 2.0 | kernel length scale along columns (e.g. fixation index), in cells | finite, `> 0` |
+/// | `signal_std` | 1.0 | prior std of the smooth arm-to-arm variation | finite, `> 0` |
+/// | `row_length` | 4.0 | kernel length scale along rows (e.g. threshold index), in cells | finite, `> 0` |
+/// | `col_length` | 4.0 | kernel length scale along columns (e.g. fixation index), in cells | finite, `> 0` |
 /// | `noise_std` | 1.0 | standard deviation of one reward around its arm's mean | finite, `> 0` |
-/// | `exploration` | 1.0 | multiplier `c` of the confidence width `c * sqrt(2 ln(1 + t)) * sd_a` | finite, `>= 0` |
+/// | `exploration` | 0.6 | multiplier `c` of the confidence width `c * sqrt(2 ln(1 + t)) * sd_a` | finite, `>= 0` |
+/// | `design_stride` | 2 | before UCB, pull once each arm whose row and column are multiples of this (a coarse space-filling design); 0 = no design, 1 = every arm | any |
 ///
-/// The defaults suit paper 001's 13 x 16 grid with `alpha / beta = 0.2` (means within about
-/// 4 reward units of each other, per-decision noise about 1). A length scale `l` means arms
+/// The defaults were chosen on synthetic 13 x 16 threshold x fixation bowls shaped like paper
+/// 001's problem (`alpha / beta` from 0.05 to 0.4: means within 1.5-8 reward units of each
+/// other, per-decision noise std 0.8-3; see the crate README). A length scale `l` means arms
 /// `l` cells apart have correlated means (correlation `exp(-1/2)` of the smooth part); shorter
-/// scales pool less and explore more, `l -> 0` is independent arms.
+/// scales pool less and explore more, `l -> 0` is independent arms. Raise `exploration`
+/// towards 1 when the reward surface may be rougher than the length scales say.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GridGpUcbParams {
@@ -41,6 +44,8 @@ pub struct GridGpUcbParams {
     pub noise_std: f64,
     /// Exploration multiplier `c`.
     pub exploration: f64,
+    /// Row/column step of the initial design (0 = none).
+    pub design_stride: usize,
 }
 
 impl Default for GridGpUcbParams {
@@ -48,11 +53,12 @@ impl Default for GridGpUcbParams {
         Self {
             prior_mean: 0.0,
             offset_std: 5.0,
-            signal_std: 2.0,
-            row_length: 2.0,
-            col_length: 2.0,
+            signal_std: 1.0,
+            row_length: 4.0,
+            col_length: 4.0,
             noise_std: 1.0,
-            exploration: 1.0,
+            exploration: 0.6,
+            design_stride: 2,
         }
     }
 }
@@ -81,6 +87,9 @@ impl GridGpUcbParams {
 /// ([`ArmGrid::scaled_sq_distance`]). Each reward updates the exact joint posterior (a rank-one
 /// Kalman update), so one pull informs every nearby arm; `select` returns the arm maximising
 /// `m_a + c * sqrt(2 ln(1 + t)) * sd_a` (posterior mean and std, `t` total pulls; ties by the rng).
+/// While arms of the initial design (every `design_stride`-th row and column) are unpulled,
+/// the choice is restricted to them: a cheap coarse survey of the grid that keeps an early
+/// unlucky extrapolation from hiding a whole region.
 ///
 /// This exploits what paper 001 Sec. IV notes: rewards of neighbouring thresholds and
 /// fixation points are close, so the whole grid need not be tried arm by arm as
@@ -101,6 +110,10 @@ pub struct GridGpUcb {
     /// One covariance column, copied before the rank-one update.
     column: Vec<f64>,
     index: Vec<f64>,
+    /// Whether each arm belongs to the initial design.
+    in_design: Vec<bool>,
+    /// Design arms not pulled yet.
+    design_left: usize,
 }
 
 impl GridGpUcb {
@@ -123,6 +136,14 @@ impl GridGpUcb {
                 cov.push(offset + signal * (-0.5 * d2).exp());
             }
         }
+        let stride = params.design_stride;
+        let in_design: Vec<bool> = (0..n)
+            .map(|a| {
+                let (row, col) = (a / grid.cols(), a % grid.cols());
+                stride > 0 && row % stride == 0 && col % stride == 0
+            })
+            .collect();
+        let design_left = in_design.iter().filter(|&&d| d).count();
         Ok(Self {
             grid,
             noise_var: params.noise_std * params.noise_std,
@@ -132,6 +153,8 @@ impl GridGpUcb {
             cov,
             column: vec![0.0; n],
             index: vec![0.0; n],
+            in_design,
+            design_left,
         })
     }
 
@@ -148,7 +171,14 @@ impl GridGpUcb {
         (arm < n).then(|| self.cov[arm * n + arm].max(0.0).sqrt())
     }
 
-    /// The upper confidence bounds computed by the last `select`.
+    /// Number of arms of the initial design not pulled yet.
+    #[must_use]
+    pub fn design_left(&self) -> usize {
+        self.design_left
+    }
+
+    /// The upper confidence bounds computed by the last `select` (`-inf` for arms excluded
+    /// while the initial design is running).
     #[must_use]
     pub fn indices(&self) -> &[f64] {
         &self.index
@@ -160,9 +190,13 @@ impl Learner for GridGpUcb {
         let n = self.counts.len();
         let t: u64 = self.counts.iter().sum();
         let width = self.exploration * (2.0 * (t as f64).ln_1p()).sqrt();
+        let surveying = self.design_left > 0;
         for a in 0..n {
-            let var = self.cov[a * n + a].max(0.0);
-            self.index[a] = self.mean[a] + width * var.sqrt();
+            self.index[a] = if surveying && !(self.in_design[a] && self.counts[a] == 0) {
+                f64::NEG_INFINITY
+            } else {
+                self.mean[a] + width * self.cov[a * n + a].max(0.0).sqrt()
+            };
         }
         argmax_arm(&self.index, rng)
     }
@@ -173,7 +207,8 @@ impl Learner for GridGpUcb {
             return Err(BanditError::NonFiniteReward { arm, reward });
         }
         let n = self.counts.len();
-        self.column.copy_from_slice(&self.cov[arm * n..(arm + 1) * n]);
+        self.column
+            .copy_from_slice(&self.cov[arm * n..(arm + 1) * n]);
         let denom = self.noise_var + self.column[arm].max(0.0);
         let gain = (reward - self.mean[arm]) / denom;
         for (m, &s) in self.mean.iter_mut().zip(&self.column) {
@@ -184,6 +219,9 @@ impl Learner for GridGpUcb {
             for (c, &sj) in row.iter_mut().zip(&self.column) {
                 *c -= f * sj;
             }
+        }
+        if self.counts[arm] == 0 && self.in_design[arm] {
+            self.design_left -= 1;
         }
         self.counts[arm] += 1;
         Ok(())
@@ -249,8 +287,16 @@ mod tests {
 
     #[test]
     fn finds_the_top_of_a_smooth_ridge() {
+        // Means span 0 to -6 over 6 rows: scale the prior to match (see the params docs).
         let grid = ArmGrid::new(6, 8).unwrap();
-        let mut l = GridGpUcb::new(grid, params().check().unwrap()).unwrap();
+        let p = GridGpUcbParams {
+            signal_std: 3.0,
+            row_length: 2.0,
+            col_length: 3.0,
+            noise_std: 0.5,
+            ..params()
+        };
+        let mut l = GridGpUcb::new(grid, p.check().unwrap()).unwrap();
         let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(11);
         let truth = |arm: usize| {
             let (r, c) = grid.cell(arm).unwrap();
@@ -261,6 +307,36 @@ mod tests {
             l.update(a, truth(a)).unwrap();
         }
         assert_eq!(l.best_arm(), grid.arm(4, 2).unwrap());
+    }
+
+    #[test]
+    fn initial_design_comes_first() {
+        let grid = ArmGrid::new(3, 5).unwrap();
+        let mut l = GridGpUcb::new(grid, params().check().unwrap()).unwrap();
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+        assert_eq!(l.design_left(), 6); // rows {0, 2} x cols {0, 2, 4}
+        let mut first = Vec::new();
+        for _ in 0..6 {
+            let a = l.select(&mut rng);
+            first.push(grid.cell(a).unwrap());
+            l.update(a, -1.0).unwrap();
+        }
+        first.sort_unstable();
+        assert_eq!(first, vec![(0, 0), (0, 2), (0, 4), (2, 0), (2, 2), (2, 4)]);
+        assert_eq!(l.design_left(), 0);
+        l.select(&mut rng);
+        assert!(l.indices().iter().all(|v| v.is_finite()));
+
+        let none = GridGpUcbParams {
+            design_stride: 0,
+            ..params()
+        };
+        assert_eq!(
+            GridGpUcb::new(grid, none.check().unwrap())
+                .unwrap()
+                .design_left(),
+            0
+        );
     }
 
     #[test]

@@ -157,7 +157,10 @@ mod tests {
         assert_eq!(corner, vec![4, 1]);
         let last: Vec<_> = g.neighbours(11).unwrap().collect(); // (2, 3)
         assert_eq!(last, vec![7, 10]);
-        assert_eq!(ArmGrid::new(1, 1).unwrap().neighbours(0).unwrap().count(), 0);
+        assert_eq!(
+            ArmGrid::new(1, 1).unwrap().neighbours(0).unwrap().count(),
+            0
+        );
         let flat: Vec<_> = ArmGrid::flat(5).unwrap().neighbours(4).unwrap().collect();
         assert_eq!(flat, vec![3]);
     }

@@ -94,8 +94,8 @@ mod tests {
 
     #[test]
     fn tries_every_arm_then_exploits() {
-        let mut l = OptimisticGreedy::new(3, OptimisticGreedyParams::default().check().unwrap())
-            .unwrap();
+        let mut l =
+            OptimisticGreedy::new(3, OptimisticGreedyParams::default().check().unwrap()).unwrap();
         let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(5);
         let rewards = [-3.0, -1.0, -2.0];
         let mut first = Vec::new();

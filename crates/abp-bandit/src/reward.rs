@@ -102,7 +102,13 @@ mod tests {
     #[test]
     fn reads_from_ron_and_rejects_unknown_fields() {
         let r: RiskReward = ron::from_str("(alpha: 0.1)").unwrap();
-        assert_eq!(r, RiskReward { alpha: 0.1, beta: 1.0 });
+        assert_eq!(
+            r,
+            RiskReward {
+                alpha: 0.1,
+                beta: 1.0
+            }
+        );
         assert!(ron::from_str::<RiskReward>("(alpha: 0.1, gamma: 2.0)").is_err());
     }
 }

@@ -72,7 +72,10 @@ mod tests {
     fn builds_every_kind_from_ron() {
         let grid = ArmGrid::new(13, 16).unwrap();
         for (text, name) in [
-            ("OptimisticGreedy((initial_value: 100.0))", "optimistic_greedy"),
+            (
+                "OptimisticGreedy((initial_value: 100.0))",
+                "optimistic_greedy",
+            ),
             ("EpsilonGreedy((epsilon: 0.05))", "epsilon_greedy"),
             ("Ucb1((reward_scale: 4.0))", "ucb1"),
             (
