@@ -99,9 +99,10 @@ impl HistogramModel {
             let rows = out.len() / n;
             let first = block * BLOCK_ROWS;
             let counts = &mut counts[..rows * width];
-            counts.fill(0.0);
             let values = &set.values()[first * per..(first + rows) * per];
             for (row, contact) in counts.chunks_exact_mut(width).zip(values.chunks_exact(per)) {
+                // Zeroed right before counting, so the row is cache-hot.
+                row.fill(0.0);
                 for sample in contact.chunks_exact(channels) {
                     for (k, &v) in sample.iter().enumerate() {
                         row[k * bins + self.binning.bin_of(k, v)] += 1.0;

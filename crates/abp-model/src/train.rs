@@ -45,8 +45,11 @@ impl HistogramModel {
         let bins = params.bins();
         let binning = Binning::from_values(bins, channels, train.values(), params.range());
 
+        // Counted class-major `[class][channel][bin]` so each contact's increments stay in
+        // one small block; transposed into the `[channel][bin][class]` table below.
+        let width = channels * bins;
         let mut per_class = vec![0usize; n_classes];
-        let mut counts = vec![0u32; channels * bins * n_classes];
+        let mut counts = vec![0u32; n_classes * width];
         for (t, (contact, class)) in train.iter().enumerate() {
             let n = class.0;
             if n >= n_classes {
@@ -57,10 +60,10 @@ impl HistogramModel {
                 });
             }
             per_class[n] += 1;
+            let block = &mut counts[n * width..(n + 1) * width];
             for row in contact.values().chunks_exact(channels) {
                 for (k, &v) in row.iter().enumerate() {
-                    let b = binning.bin_of(k, v);
-                    counts[(k * bins + b) * n_classes + n] += 1;
+                    block[k * bins + binning.bin_of(k, v)] += 1;
                 }
             }
         }
@@ -79,13 +82,13 @@ impl HistogramModel {
             .iter()
             .map(|&c| ((c * samples) as f64 + bins as f64 * eps).ln())
             .collect();
+        // Counts are small integers: tabulate `ln(h + eps)` once per distinct count.
+        let max_count = counts.iter().copied().max().unwrap_or(0);
+        let log_count: Vec<f64> = (0..=max_count).map(|h| (f64::from(h) + eps).ln()).collect();
         let mut log_table = vec![0.0; counts.len()];
-        for (row_out, row_in) in log_table
-            .chunks_exact_mut(n_classes)
-            .zip(counts.chunks_exact(n_classes))
-        {
-            for ((out, &h), &lt) in row_out.iter_mut().zip(row_in).zip(&log_total) {
-                *out = (f64::from(h) + eps).ln() - lt;
+        for (n, (block, &lt)) in counts.chunks_exact(width).zip(&log_total).enumerate() {
+            for (kb, &h) in block.iter().enumerate() {
+                log_table[kb * n_classes + n] = log_count[h as usize] - lt;
             }
         }
         tracing::debug!(
