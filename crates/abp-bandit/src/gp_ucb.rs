@@ -64,6 +64,23 @@ impl Default for GridGpUcbParams {
 }
 
 impl GridGpUcbParams {
+    /// The same parameters for rewards `factor` times larger: multiplies `prior_mean`,
+    /// `offset_std`, `signal_std` and `noise_std` (the fields in reward units) by `factor`.
+    ///
+    /// Use it when `alpha` and `beta` of Eq. (9) are both scaled: the defaults are for
+    /// `beta = 1`, so `GridGpUcbParams::default().scaled(beta)` keeps the learner's behaviour.
+    /// A negative or non-finite `factor` is caught by [`GridGpUcbParams::check`].
+    #[must_use]
+    pub fn scaled(self, factor: f64) -> Self {
+        Self {
+            prior_mean: self.prior_mean * factor,
+            offset_std: self.offset_std * factor,
+            signal_std: self.signal_std * factor,
+            noise_std: self.noise_std * factor,
+            ..self
+        }
+    }
+
     /// Check the parameters.
     ///
     /// # Errors
@@ -337,6 +354,28 @@ mod tests {
                 .design_left(),
             0
         );
+    }
+
+    #[test]
+    fn scaled_rewards_give_the_same_pulls() {
+        // Rewards x 4 with parameters x 4: identical choices (UCB is scale-equivariant; a power
+        // of two keeps the floating-point arithmetic exactly scaled, ties included).
+        let grid = ArmGrid::new(4, 5).unwrap();
+        let base = params();
+        let mut a = GridGpUcb::new(grid, base.check().unwrap()).unwrap();
+        let mut b = GridGpUcb::new(grid, base.scaled(4.0).check().unwrap()).unwrap();
+        let (mut ra, mut rb) = (
+            rand_pcg::Pcg64Mcg::seed_from_u64(8),
+            rand_pcg::Pcg64Mcg::seed_from_u64(8),
+        );
+        for t in 0..60 {
+            let (x, y) = (a.select(&mut ra), b.select(&mut rb));
+            assert_eq!(x, y, "pull {t}");
+            let r = -(((x * 7 + t) % 11) as f64) / 4.0;
+            a.update(x, r).unwrap();
+            b.update(y, 4.0 * r).unwrap();
+        }
+        assert!(params().scaled(-1.0).check().is_err());
     }
 
     #[test]

@@ -11,6 +11,16 @@ use crate::{
 /// Which learner to run, with its parameters; reads from RON as e.g.
 /// `OptimisticGreedy((initial_value: 100.0))` or `GridGpUcb((row_length: 3.0))`
 /// (missing fields take their defaults, unknown fields are errors).
+///
+/// ```
+/// use abp_bandit::{ArmGrid, LearnerSpec};
+///
+/// let spec: LearnerSpec = ron::from_str("GridGpUcb((exploration: 0.8))").unwrap();
+/// let grid = ArmGrid::new(13, 16)?; // thresholds x fixation points, paper 001
+/// let learner = spec.build(grid)?;
+/// assert_eq!((spec.name(), learner.n_arms()), ("grid_gp_ucb", 208));
+/// # Ok::<(), abp_bandit::BanditError>(())
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
