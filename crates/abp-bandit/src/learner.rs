@@ -17,6 +17,9 @@ pub trait Learner {
 
     /// Record the reward of one pull of `arm`.
     ///
+    /// Any finite reward is accepted; magnitudes up to about `1e150` keep every estimate finite
+    /// (squared deviations must not overflow).
+    ///
     /// # Errors
     /// [`BanditError::ArmOutOfRange`](crate::BanditError::ArmOutOfRange) if `arm >= n_arms()`,
     /// [`BanditError::NonFiniteReward`](crate::BanditError::NonFiniteReward) for NaN or infinite

@@ -50,7 +50,7 @@ macro_rules! conformance {
                     rows in 1_usize..6,
                     cols in 1_usize..9,
                     seed in any::<u64>(),
-                    scale in prop_oneof![Just(1e-6), Just(1.0), Just(1e4)],
+                    scale in prop_oneof![Just(1e-6), Just(1.0), Just(1e4), Just(1e100)],
                 ) {
                     let mut l = build(rows, cols);
                     let pulls = drive(&mut *l, 120, seed, scale);
