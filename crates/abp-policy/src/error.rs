@@ -62,6 +62,98 @@ pub enum PolicyError {
         /// Class counts per axis of the belief.
         found: Vec<usize>,
     },
+    /// A count parameter is outside its range (e.g. no actions at all).
+    #[error("`{name}` is {value}; it must be {range}")]
+    InvalidCount {
+        /// Parameter name (e.g. `"n_actions"`, `"max_hypotheses"`).
+        name: &'static str,
+        /// The value given.
+        value: usize,
+        /// The valid range, in words.
+        range: &'static str,
+    },
+    /// An initial exploration sequence has more entries than there are actions.
+    #[error(
+        "the initial exploration has {len} actions but only {n_actions} actions exist; each action may appear once"
+    )]
+    InitialExplorationTooLong {
+        /// Number of entries in the initial exploration.
+        len: usize,
+        /// Number of actions available.
+        n_actions: usize,
+    },
+    /// An action index names no action.
+    #[error("{what} names action {action}, but the actions are 0..{n_actions}")]
+    UnknownAction {
+        /// Where the index came from (e.g. `"initial exploration"`, `"observed action"`).
+        what: &'static str,
+        /// The index given.
+        action: usize,
+        /// Number of actions available.
+        n_actions: usize,
+    },
+    /// An initial exploration names the same action twice.
+    #[error("the initial exploration names action {action} twice (positions {first} and {second})")]
+    RepeatedAction {
+        /// The repeated action.
+        action: usize,
+        /// Its first position in the sequence.
+        first: usize,
+        /// Its second position in the sequence.
+        second: usize,
+    },
+    /// A contact predictor, a row given to it, or a belief given to an
+    /// information-gain policy has the wrong size.
+    #[error("{what}: expected {expected}, found {found}")]
+    PredictorShape {
+        /// What was measured (e.g. `"belief classes"`, `"log-likelihood row entries"`).
+        what: &'static str,
+        /// The size the predictor or policy needs.
+        expected: usize,
+        /// The size given.
+        found: usize,
+    },
+    /// A row given to a contact predictor names an action or class it does not have.
+    #[error("predicted {what} {index} is out of range 0..{count}")]
+    PredictorIndex {
+        /// `"action"` or `"class"`.
+        what: &'static str,
+        /// The index given.
+        index: usize,
+        /// Number of actions or classes of the predictor.
+        count: usize,
+    },
+    /// A predicted log-likelihood row holds a NaN or infinite entry.
+    #[error(
+        "predicted log-likelihood row of action {action}, class {class} has entry {index} = {value}; entries must be finite"
+    )]
+    NonFinitePrediction {
+        /// Action of the row.
+        action: usize,
+        /// Hypothesis class of the row.
+        class: usize,
+        /// Entry (belief class) of the first offending value.
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// A contact predictor has no row for an (action, class) pair.
+    #[error("the contact predictor has no row for action {action}, class {class}")]
+    MissingPrediction {
+        /// The action without rows.
+        action: usize,
+        /// The hypothesis class without rows.
+        class: usize,
+    },
+    /// A candidate-target stride is zero.
+    #[error("candidate stride on axis `{axis}` is 0; it must be >= 1")]
+    InvalidStride {
+        /// Axis name.
+        axis: String,
+    },
+    /// A move policy has no candidate move to choose from.
+    #[error("no candidate moves: the target list is empty and `stay` is false")]
+    NoCandidates,
 }
 
 /// Result alias of `abp-policy`.
