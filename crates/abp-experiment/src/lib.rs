@@ -1,1 +1,25 @@
 #![doc = include_str!("../README.md")]
+
+pub mod config;
+mod environment;
+mod episode;
+mod error;
+pub mod figures;
+mod likelihood_table;
+pub mod montecarlo;
+mod observer;
+pub mod output;
+mod prepare;
+pub mod report;
+mod results;
+pub mod solid;
+mod stats;
+
+pub use environment::{Environment, Evidence, ReplayEnvironment, TapperEnvironment};
+pub use episode::{Decision, EpisodeScratch, Step, run_episode};
+pub use error::{ExperimentError, Result};
+pub use likelihood_table::LikelihoodTable;
+pub use observer::{Silent, SweepObserver};
+pub use prepare::{Prepared, builtin_dir, prepare_replay, resolve_dataset};
+pub use results::{per_location_csv, results_csv};
+pub use stats::MeanSe;

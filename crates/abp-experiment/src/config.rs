@@ -1,0 +1,366 @@
+//! Sweep configurations: RON files that deserialize into typed, validated structs.
+//!
+//! Every field is optional; an absent field takes the paper's default for the
+//! dataset at hand (see `docs/experiments.md` for the reference table). Values a
+//! dataset cannot honour (a fixation point on a dataset without location axes,
+//! a threshold outside `[0, 1]`) are rejected with an error naming the field.
+
+use std::path::PathBuf;
+
+use abp_core::ClassSpace;
+use abp_model::HistogramParams;
+use serde::{Deserialize, Serialize};
+
+use crate::{ExperimentError, Result};
+
+/// Where a sweep's dataset comes from.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub enum DatasetSource {
+    /// A dataset built from one of the embedded recipes (`solid-2d`, `rl-1d`, `hand-6`),
+    /// built into `datasets/build/<name>` when missing.
+    Builtin(String),
+    /// A dataset folder in the standard format (`docs/dataset-format.md`).
+    Dir(PathBuf),
+}
+
+impl Default for DatasetSource {
+    fn default() -> Self {
+        Self::Builtin("solid-2d".into())
+    }
+}
+
+/// The thresholds `theta_id` of paper 000 Sec. V: `{0, 0.1, ..., 0.9, 0.95, 0.99}`.
+pub fn paper_thresholds() -> Vec<f64> {
+    let mut t: Vec<f64> = (0..10).map(|i| f64::from(i) / 10.0).collect();
+    t.extend([0.95, 0.99]);
+    t
+}
+
+/// A SOLID sweep (paper 000 Secs. IV-V) as written in a RON file.
+///
+/// | Name | Default | Purpose | Range |
+/// |------|---------|---------|-------|
+/// | `dataset` | `Builtin("solid-2d")` | data to replay | builtin name or `Dir("path")` |
+/// | `model` | `()` (100 bins, eps 1e-3, per-channel) | histogram model, Eqs. (1)-(2) | see `abp-model` |
+/// | `theta_id` | `[0, 0.1, ..., 0.9, 0.95, 0.99]` | identity thresholds, Eq. (7) | each in `[0, 1]` |
+/// | `theta_loc` | same list plus `1` (passive) | location thresholds, Eq. (8), noise-free fixation | each in `[0, 1]` |
+/// | `sigma` | `[1, 2, 3, 4]` | fixation noise (class units), fully active (`theta_loc = 0`) | each `>= 0` |
+/// | `fixation` | x centre, y one quarter up (paper: 10 mm, 1.0 mm) | fixation point `x_fix`, Eq. (9), physical units | inside the grid |
+/// | `trials` | `5000` | Monte Carlo trials per configuration | `>= 1` |
+/// | `seed` | `1` | run seed; every stream derives from it | any `u64` |
+/// | `max_contacts` | `100` | contact cap per episode | `>= 1` |
+/// | `trajectories` | `100` | trajectories recorded per configuration (Fig. 7) | `<= trials` |
+/// | `info_gain` | `false` | also run the information-gain policy | bool |
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolidSweepConfig {
+    /// Dataset to replay.
+    pub dataset: DatasetSource,
+    /// Measurement model options.
+    pub model: HistogramParams,
+    /// Identity thresholds.
+    pub theta_id: Option<Vec<f64>>,
+    /// Location thresholds of the noise-free fixation runs (1 = passive).
+    pub theta_loc: Option<Vec<f64>>,
+    /// Relocation noise of the fully active runs, class units.
+    pub sigma: Option<Vec<f64>>,
+    /// Fixation point, one physical coordinate per location axis.
+    pub fixation: Option<Vec<f64>>,
+    /// Trials per configuration.
+    pub trials: Option<usize>,
+    /// Run seed.
+    pub seed: Option<u64>,
+    /// Contact cap per episode.
+    pub max_contacts: Option<u32>,
+    /// Trajectories to record per configuration.
+    pub trajectories: Option<usize>,
+    /// Whether to add the information-gain policy to the comparison.
+    pub info_gain: Option<bool>,
+}
+
+/// How the sensor is steered in one configuration of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Steering {
+    /// Fixation point (Eq. 9) gated by `theta_loc` (Eq. 8), with relocation noise `sigma` (class units).
+    Fixation {
+        /// Location threshold (1 = passive, 0 = fully active).
+        theta_loc: f64,
+        /// Relocation noise, class units (0 = noise-free).
+        sigma: f64,
+    },
+    /// Information-gain moves (expected identity-entropy reduction).
+    InfoGain,
+}
+
+impl Steering {
+    /// Location threshold as reported in results (`0` for information gain: it always moves).
+    pub fn theta_loc(&self) -> f64 {
+        match self {
+            Self::Fixation { theta_loc, .. } => *theta_loc,
+            Self::InfoGain => 0.0,
+        }
+    }
+
+    /// Relocation noise as reported in results.
+    pub fn sigma(&self) -> f64 {
+        match self {
+            Self::Fixation { sigma, .. } => *sigma,
+            Self::InfoGain => 0.0,
+        }
+    }
+
+    /// Short policy name for tables: `passive`, `weakly-active`, `active`, `active-noise`, `info-gain`.
+    pub fn policy_name(&self) -> &'static str {
+        match *self {
+            Self::Fixation { theta_loc, .. } if theta_loc >= 1.0 => "passive",
+            Self::Fixation { sigma, .. } if sigma > 0.0 => "active-noise",
+            Self::Fixation { theta_loc, .. } if theta_loc <= 0.0 => "active",
+            Self::Fixation { .. } => "weakly-active",
+            Self::InfoGain => "info-gain",
+        }
+    }
+
+    /// Seed key of the parameters that steer the sensor.
+    pub fn seed_key(&self) -> u64 {
+        use abp_core::{SeedStream, derive_seed};
+        match *self {
+            Self::Fixation { theta_loc, sigma } => derive_seed(
+                1,
+                &[SeedStream::key_f64(theta_loc), SeedStream::key_f64(sigma)],
+            ),
+            Self::InfoGain => derive_seed(2, &[]),
+        }
+    }
+}
+
+/// A SOLID sweep with every default applied and every value checked against the dataset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResolvedSolidSweep {
+    /// Dataset to replay.
+    pub dataset: DatasetSource,
+    /// Measurement model options.
+    pub model: HistogramParams,
+    /// Identity thresholds, ascending, distinct.
+    pub theta_id: Vec<f64>,
+    /// Steering configurations, in run order.
+    pub steering: Vec<Steering>,
+    /// Fixation point (physical units), empty for a dataset without location axes.
+    pub fixation: Vec<f64>,
+    /// Trials per configuration.
+    pub trials: usize,
+    /// Run seed.
+    pub seed: u64,
+    /// Contact cap per episode.
+    pub max_contacts: u32,
+    /// Trajectories recorded per configuration.
+    pub trajectories: usize,
+}
+
+fn check_unit_list(field: &'static str, list: &[f64]) -> Result<()> {
+    if list.is_empty() {
+        return Err(ExperimentError::InvalidConfig {
+            field,
+            reason: "must not be empty".into(),
+        });
+    }
+    if let Some(v) = list
+        .iter()
+        .find(|v| !(v.is_finite() && (0.0..=1.0).contains(*v)))
+    {
+        return Err(ExperimentError::InvalidConfig {
+            field,
+            reason: format!("{v} is outside [0, 1]"),
+        });
+    }
+    Ok(())
+}
+
+fn sorted_distinct(list: &[f64]) -> Vec<f64> {
+    let mut v = list.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
+}
+
+impl SolidSweepConfig {
+    /// Applies defaults for `space` and checks every value.
+    pub fn resolve(&self, space: &ClassSpace) -> Result<ResolvedSolidSweep> {
+        self.model.check()?;
+        let grid = space.location();
+        let has_axes = grid.n_axes() > 0;
+        let theta_id = self.theta_id.clone().unwrap_or_else(paper_thresholds);
+        check_unit_list("theta_id", &theta_id)?;
+        let info_gain = self.info_gain.unwrap_or(false);
+        let mut steering = Vec::new();
+        let fixation;
+        if has_axes {
+            let mut theta_loc = self.theta_loc.clone().unwrap_or_else(|| {
+                let mut t = paper_thresholds();
+                t.push(1.0);
+                t
+            });
+            check_unit_list("theta_loc", &theta_loc)?;
+            // Run passive first, then weakly to fully active.
+            theta_loc = sorted_distinct(&theta_loc);
+            theta_loc.reverse();
+            let sigma = self
+                .sigma
+                .clone()
+                .unwrap_or_else(|| vec![1.0, 2.0, 3.0, 4.0]);
+            if let Some(s) = sigma.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+                return Err(ExperimentError::InvalidConfig {
+                    field: "sigma",
+                    reason: format!("{s} must be finite and >= 0"),
+                });
+            }
+            steering.extend(theta_loc.iter().map(|&theta_loc| Steering::Fixation {
+                theta_loc,
+                sigma: 0.0,
+            }));
+            steering.extend(
+                sorted_distinct(&sigma)
+                    .into_iter()
+                    .filter(|&s| s > 0.0)
+                    .map(|sigma| Steering::Fixation {
+                        theta_loc: 0.0,
+                        sigma,
+                    }),
+            );
+            if info_gain {
+                steering.push(Steering::InfoGain);
+            }
+            fixation = match &self.fixation {
+                Some(f) => f.clone(),
+                None => default_fixation(space),
+            };
+            check_fixation(space, &fixation)?;
+        } else {
+            let needs_axes = [
+                ("fixation", self.fixation.is_some()),
+                (
+                    "sigma",
+                    self.sigma
+                        .as_ref()
+                        .is_some_and(|s| s.iter().any(|&v| v > 0.0)),
+                ),
+                (
+                    "theta_loc",
+                    self.theta_loc
+                        .as_ref()
+                        .is_some_and(|t| t.iter().any(|&v| v < 1.0)),
+                ),
+                ("info_gain", info_gain),
+            ];
+            if let Some((field, _)) = needs_axes.iter().find(|(_, set)| *set) {
+                return Err(ExperimentError::InvalidConfig {
+                    field,
+                    reason: "needs location axes, but the dataset has none (it runs as a passive identity task)"
+                        .into(),
+                });
+            }
+            steering.push(Steering::Fixation {
+                theta_loc: 1.0,
+                sigma: 0.0,
+            });
+            fixation = Vec::new();
+        }
+        let trials = self.trials.unwrap_or(5000);
+        if trials == 0 {
+            return Err(ExperimentError::InvalidConfig {
+                field: "trials",
+                reason: "must be at least 1".into(),
+            });
+        }
+        let max_contacts = self.max_contacts.unwrap_or(100);
+        if max_contacts == 0 {
+            return Err(ExperimentError::InvalidConfig {
+                field: "max_contacts",
+                reason: "must be at least 1".into(),
+            });
+        }
+        Ok(ResolvedSolidSweep {
+            dataset: self.dataset.clone(),
+            model: self.model,
+            theta_id: sorted_distinct(&theta_id),
+            steering,
+            fixation,
+            trials,
+            seed: self.seed.unwrap_or(1),
+            max_contacts,
+            trajectories: self.trajectories.unwrap_or(100).min(trials),
+        })
+    }
+}
+
+/// Paper 000 Sec. V-B: "centered horizontally and low down the vertical range"
+/// (10 mm, 1.0 mm of 20 mm x 4 mm): axis 0 at its middle, axis 1 at a quarter, others in the middle.
+pub fn default_fixation(space: &ClassSpace) -> Vec<f64> {
+    space
+        .location()
+        .axes()
+        .iter()
+        .enumerate()
+        .map(|(a, axis)| {
+            let frac = if a == 1 { 0.25 } else { 0.5 };
+            axis.origin + frac * axis.span()
+        })
+        .collect()
+}
+
+/// Checks a physical fixation point lies inside the grid.
+pub fn check_fixation(space: &ClassSpace, fixation: &[f64]) -> Result<()> {
+    let grid = space.location();
+    if fixation.len() != grid.n_axes() {
+        return Err(ExperimentError::InvalidConfig {
+            field: "fixation",
+            reason: format!(
+                "has {} coordinates but the dataset has {} location axes",
+                fixation.len(),
+                grid.n_axes()
+            ),
+        });
+    }
+    for (axis, &v) in grid.axes().iter().zip(fixation) {
+        if axis.class_of(v).is_none() {
+            return Err(ExperimentError::InvalidConfig {
+                field: "fixation",
+                reason: format!(
+                    "{v} {} is outside axis `{}` [{}, {})",
+                    axis.unit,
+                    axis.name,
+                    axis.origin,
+                    axis.origin + axis.span()
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// A sweep configuration file: the kind of sweep, then its fields, e.g.
+/// `Solid(theta_id: [0.5, 0.9], trials: 1000)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum SweepFile {
+    /// A SOLID sweep (paper 000).
+    Solid(SolidSweepConfig),
+}
+
+impl SweepFile {
+    /// Parses a sweep file's text; `file` names it in errors.
+    pub fn from_ron(text: &str, file: &std::path::Path) -> Result<Self> {
+        ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES)
+            .from_str(text)
+            .map_err(|e| ExperimentError::ConfigParse {
+                file: file.to_path_buf(),
+                reason: e.to_string(),
+            })
+    }
+
+    /// Reads and parses a sweep file.
+    pub fn read(path: &std::path::Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(crate::error::io_err(path))?;
+        Self::from_ron(&text, path)
+    }
+}

@@ -1,0 +1,130 @@
+//! The error type of `abp-experiment`.
+
+use std::path::PathBuf;
+
+/// Errors of experiments: configuration, data, model, filter, backends, output.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ExperimentError {
+    /// A configuration value is invalid.
+    #[error("config field `{field}`: {reason}")]
+    InvalidConfig {
+        /// The offending field.
+        field: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A configuration file could not be parsed.
+    #[error("{}: cannot parse the config: {reason}", file.display())]
+    ConfigParse {
+        /// The file.
+        file: PathBuf,
+        /// Parser message (with line and column).
+        reason: String,
+    },
+    /// Something has the wrong number of axes or entries.
+    #[error("{what} has {found} axes/entries, expected {expected}")]
+    AxesMismatch {
+        /// What was checked.
+        what: String,
+        /// Expected count.
+        expected: usize,
+        /// Found count.
+        found: usize,
+    },
+    /// A likelihood row has no finite entry.
+    #[error("likelihood row {row} has no finite entry")]
+    NonFiniteLikelihood {
+        /// Row (recorded contact) index.
+        row: usize,
+    },
+    /// The replayed split lacks classes every trial may need.
+    #[error("the {split} split of {} has no contacts for {count} classes, e.g. {example}", dataset.display())]
+    MissingClasses {
+        /// Dataset folder.
+        dataset: PathBuf,
+        /// Split name.
+        split: &'static str,
+        /// How many classes are missing.
+        count: usize,
+        /// One missing class, described.
+        example: String,
+    },
+    /// The output folder holds a different sweep.
+    #[error("{} holds a different sweep ({reason}); choose another --out, or pass --resume with the same configuration", dir.display())]
+    OutputHoldsOtherSweep {
+        /// The output folder.
+        dir: PathBuf,
+        /// What differs.
+        reason: String,
+    },
+    /// Reading or writing a file failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A results file could not be decoded.
+    #[error("{}: cannot read results: {reason}", path.display())]
+    CorruptResults {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Drawing a figure failed.
+    #[error("{}: cannot draw figure: {reason}", path.display())]
+    Plot {
+        /// The figure file.
+        path: PathBuf,
+        /// Plotting back-end message.
+        reason: String,
+    },
+    /// A requested feature is not available for this configuration.
+    #[error("{what} is not supported here")]
+    Unsupported {
+        /// What was asked for.
+        what: String,
+    },
+    /// Shards given to merge do not form one sweep.
+    #[error("cannot merge: {reason}")]
+    Merge {
+        /// What is wrong.
+        reason: String,
+    },
+    /// Core vocabulary error.
+    #[error(transparent)]
+    Core(#[from] abp_core::CoreError),
+    /// Dataset error.
+    #[error(transparent)]
+    Data(#[from] abp_data::DataError),
+    /// Measurement model error.
+    #[error(transparent)]
+    Model(#[from] abp_model::ModelError),
+    /// Bayes filter error.
+    #[error(transparent)]
+    Filter(#[from] abp_filter::FilterError),
+    /// Policy error.
+    #[error(transparent)]
+    Policy(#[from] abp_policy::PolicyError),
+    /// Hardware backend error.
+    #[error(transparent)]
+    Hw(#[from] abp_hw::HwError),
+    /// Simulator error.
+    #[error(transparent)]
+    Sim(#[from] abp_sim::SimError),
+    /// Bandit error.
+    #[error(transparent)]
+    Bandit(#[from] abp_bandit::BanditError),
+}
+
+/// Result alias of `abp-experiment`.
+pub type Result<T, E = ExperimentError> = std::result::Result<T, E>;
+
+/// Attaches a path to an I/O error.
+pub(crate) fn io_err(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> ExperimentError {
+    let path = path.into();
+    move |source| ExperimentError::Io { path, source }
+}

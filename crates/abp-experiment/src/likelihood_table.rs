@@ -1,0 +1,55 @@
+//! Precomputed per-contact likelihood rows for the replay fast path.
+//!
+//! Row `t` holds `exp(log P(z_t | c_n) - max_n log P(z_t | c_n))` for every joint
+//! class: the likelihood of Eq. (2) of paper 000 up to a per-row constant, which
+//! cancels in the normalisation of Eq. (3). Exponentiating once per recorded
+//! contact instead of once per use makes each Bayes update a multiply-add.
+
+use abp_model::LikelihoodMatrix;
+
+use crate::{ExperimentError, Result};
+
+/// Linear-domain likelihood rows, one per recorded contact of a split.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LikelihoodTable {
+    rows: usize,
+    cols: usize,
+    data: Vec<f64>,
+}
+
+impl LikelihoodTable {
+    /// Exponentiates a log-likelihood matrix row by row (max-subtracted).
+    pub fn from_log(matrix: &LikelihoodMatrix) -> Result<Self> {
+        let (rows, cols) = (matrix.rows(), matrix.cols());
+        let mut data = Vec::with_capacity(rows * cols);
+        for t in 0..rows {
+            let row = matrix.row(t);
+            let max = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if !max.is_finite() {
+                return Err(ExperimentError::NonFiniteLikelihood { row: t });
+            }
+            // Entries below 1e-300 are flushed to 0: subnormal arithmetic is slow,
+            // and such a class is out of the running for the rest of the episode anyway.
+            data.extend(row.iter().map(|&ll| {
+                let v = (ll - max).exp();
+                if v < 1e-300 { 0.0 } else { v }
+            }));
+        }
+        Ok(Self { rows, cols, data })
+    }
+
+    /// Number of rows (recorded contacts).
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Number of columns (joint classes).
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// Row `t`.
+    pub fn row(&self, t: usize) -> &[f64] {
+        &self.data[t * self.cols..(t + 1) * self.cols]
+    }
+}

@@ -1,0 +1,249 @@
+//! The Monte Carlo engine over the replay virtual environment (paper 000 Sec. IV).
+//!
+//! For one steering configuration, `trials` episodes are run in parallel
+//! (rayon). Trial `k` draws its initial location and identity uniformly from a
+//! stream keyed by `(run seed, k)` (common to every configuration, so
+//! configurations are compared on the same starts), and its contacts and
+//! policy noise from streams keyed by `(run seed, steering parameters, k)`.
+//! Outcomes are aggregated in trial order, so results are bit-identical for
+//! any number of threads.
+
+use std::sync::Arc;
+
+use abp_core::{ClassSpace, stream_rng};
+use abp_filter::Belief;
+use abp_policy::{FixationNoiseParams, FixationParams, FixationPoint, FixationWithNoise, Policy};
+use abp_sim::{ReplayIndex, ReplayTapper};
+use rand::RngExt;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::config::Steering;
+use crate::environment::ReplayEnvironment;
+use crate::episode::{Decision, EpisodeScratch, Step, run_episode};
+use crate::likelihood_table::LikelihoodTable;
+use crate::stats::MeanSe;
+use crate::{ExperimentError, Result};
+
+/// Seed-path key of the per-trial start (initial location and identity).
+const START_KEY: u64 = 0x0053_5441_5254;
+
+/// Everything a replay Monte Carlo run shares across trials and threads.
+#[derive(Debug, Clone)]
+pub struct ReplaySetup {
+    /// The class space of the dataset.
+    pub space: ClassSpace,
+    /// The replayed (test) split, indexed by class.
+    pub index: Arc<ReplayIndex>,
+    /// Likelihood rows of `split`, one per recorded contact.
+    pub table: Arc<LikelihoodTable>,
+}
+
+/// Parameters of one Monte Carlo run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MonteCarloParams {
+    /// Identity thresholds, ascending.
+    pub theta_id: Vec<f64>,
+    /// Fixation point, physical units.
+    pub fixation: Vec<f64>,
+    /// Number of trials.
+    pub trials: usize,
+    /// Run seed.
+    pub seed: u64,
+    /// Contact cap.
+    pub max_contacts: u32,
+    /// Number of trajectories (the first trials) to keep.
+    pub trajectories: usize,
+}
+
+/// Statistics of one (steering, `theta_id`) configuration.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct OutcomeStats {
+    /// Decision time (contacts).
+    pub taps: MeanSe,
+    /// Location error per axis, axis units.
+    pub err_loc: Vec<MeanSe>,
+    /// Identity error, identity units (or error rate without values).
+    pub err_id: MeanSe,
+    /// Episodes that hit the contact cap.
+    pub capped: u64,
+}
+
+impl OutcomeStats {
+    fn new(n_axes: usize) -> Self {
+        Self {
+            err_loc: vec![MeanSe::default(); n_axes],
+            ..Self::default()
+        }
+    }
+
+    fn push(&mut self, space: &ClassSpace, truth_id: usize, d: &Decision) {
+        self.taps.push(f64::from(d.contacts));
+        let grid = space.location();
+        for (a, axis) in grid.axes().iter().enumerate() {
+            let diff = grid
+                .coord(d.true_location, a)
+                .abs_diff(grid.coord(d.location, a));
+            self.err_loc[a].push(diff as f64 * axis.step);
+        }
+        self.err_id
+            .push(space.identity().error(truth_id, d.identity));
+        self.capped += u64::from(d.capped);
+    }
+}
+
+/// A recorded trajectory (true location per contact) of one trial.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Trajectory {
+    /// True identity.
+    pub identity: usize,
+    /// True flat location per contact.
+    pub true_location: Vec<usize>,
+    /// MAP flat location per contact.
+    pub map_location: Vec<usize>,
+    /// Largest identity marginal per contact.
+    pub max_identity: Vec<f64>,
+}
+
+/// Results of one steering configuration over every identity threshold.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SteeringResult {
+    /// The steering configuration.
+    pub steering: Steering,
+    /// Identity thresholds, ascending.
+    pub theta_id: Vec<f64>,
+    /// Statistics per threshold.
+    pub overall: Vec<OutcomeStats>,
+    /// Statistics per threshold and initial flat location class (`[threshold][location]`).
+    pub per_location: Vec<Vec<OutcomeStats>>,
+    /// The first recorded trajectories.
+    pub trajectories: Vec<Trajectory>,
+}
+
+struct TrialOutcome {
+    start_location: usize,
+    identity: usize,
+    decisions: Vec<Decision>,
+    trajectory: Option<Vec<Step>>,
+}
+
+/// Start of trial `trial`: (flat initial location, identity), uniform.
+pub fn trial_start(space: &ClassSpace, seed: u64, trial: u64) -> (usize, usize) {
+    let mut rng = stream_rng(seed, &[START_KEY, trial]);
+    let location = rng.random_range(0..space.n_loc());
+    let identity = rng.random_range(0..space.n_id());
+    (location, identity)
+}
+
+/// Builds the policy of a steering configuration.
+pub fn build_policy(
+    space: &ClassSpace,
+    steering: &Steering,
+    fixation: &[f64],
+) -> Result<Box<dyn Policy>> {
+    Ok(match *steering {
+        Steering::Fixation { theta_loc, sigma } if sigma > 0.0 => {
+            let sigmas = vec![sigma; space.location().n_axes()];
+            let params = FixationNoiseParams::new(fixation, theta_loc, sigmas);
+            Box::new(FixationWithNoise::new(space.location(), &params)?)
+        }
+        Steering::Fixation { theta_loc, .. } => Box::new(FixationPoint::new(
+            space.location(),
+            &FixationParams::new(fixation, theta_loc),
+        )?),
+        Steering::InfoGain => {
+            return Err(ExperimentError::Unsupported {
+                what: "information-gain steering".into(),
+            });
+        }
+    })
+}
+
+/// Runs one steering configuration.
+pub fn run_steering(
+    setup: &ReplaySetup,
+    steering: &Steering,
+    params: &MonteCarloParams,
+) -> Result<SteeringResult> {
+    run_steering_observed(setup, steering, params, &crate::observer::Silent)
+}
+
+/// Runs one steering configuration, reporting each finished trial to `observer`.
+pub fn run_steering_observed(
+    setup: &ReplaySetup,
+    steering: &Steering,
+    params: &MonteCarloParams,
+    observer: &dyn crate::observer::SweepObserver,
+) -> Result<SteeringResult> {
+    let space = &setup.space;
+    let n_thr = params.theta_id.len();
+    let key = steering.seed_key();
+    // Fail early (and once) on a bad configuration rather than in every worker.
+    build_policy(space, steering, &params.fixation)?;
+    let replay = ReplayTapper::new(Arc::clone(&setup.index), 0)?;
+    let outcomes: Vec<Result<TrialOutcome>> = (0..params.trials as u64)
+        .into_par_iter()
+        .map_init(
+            || {
+                let env = ReplayEnvironment::new(replay.clone(), &setup.table, space.location());
+                let scratch = EpisodeScratch::new(Belief::uniform(space));
+                (env, scratch)
+            },
+            |(env, scratch), trial| {
+                let mut policy = build_policy(space, steering, &params.fixation)?;
+                let (start_location, identity) = trial_start(space, params.seed, trial);
+                env.start(
+                    identity,
+                    start_location,
+                    abp_core::derive_seed(params.seed, &[key, trial, 0]),
+                )?;
+                let mut rng = stream_rng(params.seed, &[key, trial, 1]);
+                let mut decisions = vec![Decision::default(); n_thr];
+                let mut traj = ((trial as usize) < params.trajectories).then(Vec::new);
+                run_episode(
+                    env,
+                    policy.as_mut(),
+                    scratch,
+                    &params.theta_id,
+                    params.max_contacts,
+                    &mut rng,
+                    &mut decisions,
+                    traj.as_mut(),
+                )?;
+                observer.trial_done();
+                Ok(TrialOutcome {
+                    start_location,
+                    identity,
+                    decisions,
+                    trajectory: traj,
+                })
+            },
+        )
+        .collect();
+    let n_axes = space.location().n_axes();
+    let mut overall = vec![OutcomeStats::new(n_axes); n_thr];
+    let mut per_location = vec![vec![OutcomeStats::new(n_axes); space.n_loc()]; n_thr];
+    let mut trajectories = Vec::new();
+    for outcome in outcomes {
+        let o = outcome?;
+        for (j, d) in o.decisions.iter().enumerate() {
+            overall[j].push(space, o.identity, d);
+            per_location[j][o.start_location].push(space, o.identity, d);
+        }
+        if let Some(steps) = o.trajectory {
+            trajectories.push(Trajectory {
+                identity: o.identity,
+                true_location: steps.iter().map(|s| s.true_location).collect(),
+                map_location: steps.iter().map(|s| s.map_location).collect(),
+                max_identity: steps.iter().map(|s| s.max_identity).collect(),
+            });
+        }
+    }
+    Ok(SteeringResult {
+        steering: *steering,
+        theta_id: params.theta_id.clone(),
+        overall,
+        per_location,
+        trajectories,
+    })
+}

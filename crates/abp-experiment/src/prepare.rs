@@ -1,0 +1,91 @@
+//! Getting a dataset ready to replay: resolve (and build, for the embedded
+//! recipes) the folder, read and check it, train the measurement model on the
+//! training split and precompute the likelihood rows of the test split.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use abp_data::{Dataset, Split, TapDtype};
+use abp_model::{HistogramModel, HistogramParams};
+use abp_sim::{Recipe, ReplayIndex};
+
+use crate::config::DatasetSource;
+use crate::likelihood_table::LikelihoodTable;
+use crate::montecarlo::ReplaySetup;
+use crate::{ExperimentError, Result};
+
+/// Folder where builtin datasets are built (`<workspace>/datasets/build/<name>`).
+pub fn builtin_dir(datasets_root: &Path, name: &str) -> PathBuf {
+    datasets_root.join("build").join(name)
+}
+
+/// Resolves a dataset source to a folder, building an embedded recipe when its folder is missing.
+pub fn resolve_dataset(source: &DatasetSource, datasets_root: &Path) -> Result<PathBuf> {
+    match source {
+        DatasetSource::Dir(dir) => Ok(dir.clone()),
+        DatasetSource::Builtin(name) => {
+            let dir = builtin_dir(datasets_root, name);
+            if !dir.join(abp_data::MANIFEST_FILE).exists() {
+                let recipe = Recipe::builtin(name)?;
+                tracing::info!(dataset = %name, dir = %dir.display(), "building dataset from its embedded recipe");
+                recipe.build()?.write(&dir, TapDtype::F32)?;
+            }
+            Ok(dir)
+        }
+    }
+}
+
+/// A dataset ready for replay Monte Carlo.
+#[derive(Debug)]
+pub struct Prepared {
+    /// Dataset folder.
+    pub dir: PathBuf,
+    /// The dataset.
+    pub dataset: Dataset,
+    /// Content checksum of the dataset folder.
+    pub checksum: String,
+    /// Model trained on the training split.
+    pub model: HistogramModel,
+    /// Shared replay state over the test split.
+    pub setup: ReplaySetup,
+    /// Seconds spent reading, training and computing likelihoods.
+    pub seconds: f64,
+}
+
+/// Reads `dir`, checks the test split has every class, trains the model and
+/// computes the test split's likelihood rows.
+pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
+    let start = Instant::now();
+    let params = model.check()?;
+    let dataset = Dataset::read(dir)?;
+    let missing = dataset.missing_classes(Split::Test);
+    if let Some(first) = missing.first() {
+        return Err(ExperimentError::MissingClasses {
+            dataset: dir.to_path_buf(),
+            split: "test",
+            count: missing.len(),
+            example: dataset.describe_class(*first),
+        });
+    }
+    let checksum = abp_data::checksum(dir)?;
+    let model = HistogramModel::train(&dataset.space, &dataset.train, &params)?;
+    let matrix = model.likelihood_matrix(&dataset.test)?;
+    let table = LikelihoodTable::from_log(&matrix)?;
+    let setup = ReplaySetup {
+        space: dataset.space.clone(),
+        index: Arc::new(ReplayIndex::new(
+            dataset.space.clone(),
+            Arc::new(dataset.test.clone()),
+        )?),
+        table: Arc::new(table),
+    };
+    Ok(Prepared {
+        dir: dir.to_path_buf(),
+        dataset,
+        checksum,
+        model,
+        setup,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}

@@ -1,0 +1,375 @@
+//! The SOLID sweep of paper 000 Secs. IV-V: every steering configuration
+//! (passive, weakly active, fully active, fully active with noise) times every
+//! identity threshold, by Monte Carlo over the replay virtual environment.
+
+mod checks;
+mod figures;
+
+pub use checks::solid_checks;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use abp_core::ClassSpace;
+use serde::{Deserialize, Serialize};
+
+use crate::config::{ResolvedSolidSweep, SolidSweepConfig};
+use crate::montecarlo::{MonteCarloParams, SteeringResult, run_steering_observed};
+use crate::observer::SweepObserver;
+use crate::output::{
+    OutputDir, Shard, SweepIdentity, claim_output, read_ron, write_atomic, write_ron,
+};
+use crate::prepare::{prepare_replay, resolve_dataset};
+use crate::report::{Check, Report};
+use crate::results::{per_location_csv, results_csv};
+use crate::{ExperimentError, Result};
+
+/// How and where a sweep runs (everything that is not the experiment itself).
+#[derive(Debug, Clone)]
+pub struct SweepOptions {
+    /// Output folder.
+    pub out: PathBuf,
+    /// Skip configurations already finished in `out` (the manifest must match).
+    pub resume: bool,
+    /// Run only this shard of the configurations.
+    pub shard: Option<Shard>,
+    /// Worker threads (`None`: all cores).
+    pub threads: Option<usize>,
+    /// Source revision to record in the manifest.
+    pub git_revision: Option<String>,
+    /// Root of `datasets/` (recipes are built into `<root>/build/<name>`).
+    pub datasets_root: PathBuf,
+}
+
+/// Wall-clock figures of a run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Timings {
+    /// Reading the dataset, training, likelihood matrix (s).
+    pub prepare_s: f64,
+    /// Per configuration (s), `None` where not run by this folder's runs.
+    pub configs_s: Vec<Option<f64>>,
+    /// Monte Carlo total of the last run (s).
+    pub monte_carlo_s: f64,
+}
+
+/// `manifest.ron` of a SOLID sweep folder.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolidManifest {
+    /// Always `"solid"`.
+    pub kind: String,
+    /// The resolved configuration.
+    pub config: ResolvedSolidSweep,
+    /// The class space of the dataset.
+    pub space: ClassSpace,
+    /// Dataset folder used.
+    pub dataset_dir: PathBuf,
+    /// Dataset content checksum.
+    pub dataset_checksum: String,
+    /// Source revision, when known.
+    pub git_revision: Option<String>,
+    /// Shard this folder holds (`None`: all configurations).
+    pub shard: Option<Shard>,
+    /// Timings.
+    pub timings: Timings,
+}
+
+impl SweepIdentity for SolidManifest {
+    fn difference(&self, other: &Self) -> Option<String> {
+        if self.kind != other.kind {
+            return Some(format!("kind {} vs {}", self.kind, other.kind));
+        }
+        if self.config != other.config {
+            return Some("the resolved configuration differs".into());
+        }
+        if self.dataset_checksum != other.dataset_checksum {
+            return Some(format!(
+                "dataset checksum {} vs {}",
+                self.dataset_checksum, other.dataset_checksum
+            ));
+        }
+        if self.shard != other.shard {
+            return Some(format!("shard {:?} vs {:?}", self.shard, other.shard));
+        }
+        None
+    }
+}
+
+/// What a finished sweep returns.
+#[derive(Debug, Clone)]
+pub struct SolidOutcome {
+    /// The output folder.
+    pub out: PathBuf,
+    /// Results of every configuration (empty when only a shard ran).
+    pub results: Vec<SteeringResult>,
+    /// The checks of the paper's findings (empty when only a shard ran).
+    pub checks: Vec<Check>,
+    /// Seconds of Monte Carlo in this run.
+    pub monte_carlo_s: f64,
+}
+
+fn label(result_index: usize, steering: &crate::config::Steering) -> String {
+    format!(
+        "#{result_index} {} theta_loc={} sigma={}",
+        steering.policy_name(),
+        steering.theta_loc(),
+        steering.sigma()
+    )
+}
+
+/// Runs (or resumes) a SOLID sweep and writes its output folder.
+pub fn run_solid_sweep(
+    config: &SolidSweepConfig,
+    options: &SweepOptions,
+    observer: &dyn SweepObserver,
+) -> Result<SolidOutcome> {
+    let dir = resolve_dataset(&config.dataset, &options.datasets_root)?;
+    let prepared = prepare_replay(&dir, &config.model)?;
+    let resolved = config.resolve(&prepared.setup.space)?;
+    let out = OutputDir::new(&options.out);
+    let mut manifest = SolidManifest {
+        kind: "solid".into(),
+        config: resolved.clone(),
+        space: prepared.setup.space.clone(),
+        dataset_dir: dir.clone(),
+        dataset_checksum: prepared.checksum.clone(),
+        git_revision: options.git_revision.clone(),
+        shard: options.shard,
+        timings: Timings {
+            prepare_s: prepared.seconds,
+            configs_s: vec![None; resolved.steering.len()],
+            ..Timings::default()
+        },
+    };
+    claim_output(&out, &manifest, options.resume)?;
+    if options.resume && out.manifest().exists() {
+        let previous: SolidManifest = read_ron(&out.manifest())?;
+        manifest.timings.configs_s = previous.timings.configs_s;
+        manifest
+            .timings
+            .configs_s
+            .resize(resolved.steering.len(), None);
+    }
+    out.create()?;
+    write_ron(&out.manifest(), &manifest)?;
+    let params = MonteCarloParams {
+        theta_id: resolved.theta_id.clone(),
+        fixation: resolved.fixation.clone(),
+        trials: resolved.trials,
+        seed: resolved.seed,
+        max_contacts: resolved.max_contacts,
+        trajectories: resolved.trajectories,
+    };
+    let owned: Vec<usize> = (0..resolved.steering.len())
+        .filter(|&i| options.shard.is_none_or(|s| s.owns(i)))
+        .collect();
+    observer.planned(owned.len(), resolved.trials);
+    let pool = build_pool(options.threads)?;
+    let mc_start = Instant::now();
+    for &i in &owned {
+        let steering = &resolved.steering[i];
+        let name = label(i, steering);
+        let file = out.config_file(i);
+        if options.resume
+            && file.exists()
+            && read_ron::<SteeringResult>(&file).is_ok_and(|r| r.steering == *steering)
+        {
+            observer.skipped(i, &name);
+            continue;
+        }
+        observer.started(i, &name);
+        let start = Instant::now();
+        let result =
+            pool.install(|| run_steering_observed(&prepared.setup, steering, &params, observer))?;
+        write_ron(&file, &result)?;
+        let secs = start.elapsed().as_secs_f64();
+        manifest.timings.configs_s[i] = Some(secs);
+        write_ron(&out.manifest(), &manifest)?;
+        observer.finished(i, &name, secs);
+    }
+    manifest.timings.monte_carlo_s = mc_start.elapsed().as_secs_f64();
+    write_ron(&out.manifest(), &manifest)?;
+    let monte_carlo_s = manifest.timings.monte_carlo_s;
+    if options.shard.is_some() {
+        return Ok(SolidOutcome {
+            out: options.out.clone(),
+            results: Vec::new(),
+            checks: Vec::new(),
+            monte_carlo_s,
+        });
+    }
+    let results = load_results(&out, &resolved)?;
+    let checks = finalize(&out, &manifest, &results)?;
+    Ok(SolidOutcome {
+        out: options.out.clone(),
+        results,
+        checks,
+        monte_carlo_s,
+    })
+}
+
+fn build_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    let mut b = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(ExperimentError::InvalidConfig {
+                field: "threads",
+                reason: "must be at least 1".into(),
+            });
+        }
+        b = b.num_threads(n);
+    }
+    b.build().map_err(|e| ExperimentError::InvalidConfig {
+        field: "threads",
+        reason: e.to_string(),
+    })
+}
+
+fn load_results(out: &OutputDir, resolved: &ResolvedSolidSweep) -> Result<Vec<SteeringResult>> {
+    (0..resolved.steering.len())
+        .map(|i| read_ron(&out.config_file(i)))
+        .collect()
+}
+
+/// Writes the tables, figures and report of a complete sweep; returns the checks.
+pub fn finalize(
+    out: &OutputDir,
+    manifest: &SolidManifest,
+    results: &[SteeringResult],
+) -> Result<Vec<Check>> {
+    let space = &manifest.space;
+    write_atomic(&out.file("results.csv"), &results_csv(space, results)?)?;
+    write_atomic(
+        &out.file("per_location.csv"),
+        &per_location_csv(space, results)?,
+    )?;
+    let figures = figures::draw_all(out, space, &manifest.config, results)?;
+    let checks = solid_checks(space, results);
+    let mut report = Report::new(
+        "abp SOLID sweep",
+        &format!(
+            "Active Bayesian perception for simultaneous object localisation and identification (paper 000). \
+             Dataset {} (checksum {}), {} trials per configuration, seed {}, source revision {}.",
+            manifest.dataset_dir.display(),
+            manifest.dataset_checksum,
+            manifest.config.trials,
+            manifest.config.seed,
+            manifest.git_revision.as_deref().unwrap_or("unknown"),
+        ),
+    );
+    report.heading("Findings of paper 000 checked on this run");
+    report.checks(&checks);
+    report.heading("Figures");
+    for (file, caption) in &figures {
+        report.figure(file, caption);
+    }
+    report.heading("Summary");
+    let (header, rows) = summary_table(space, results);
+    report.table(&header, &rows);
+    write_atomic(&out.file("report.html"), report.html().as_bytes())?;
+    Ok(checks)
+}
+
+fn summary_table(
+    space: &ClassSpace,
+    results: &[SteeringResult],
+) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut header: Vec<String> = [
+        "policy",
+        "theta_loc",
+        "sigma",
+        "theta_id",
+        "mean taps",
+        "err id",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    header.extend(
+        space
+            .location()
+            .axes()
+            .iter()
+            .map(|a| format!("err {} ({})", a.name, a.unit)),
+    );
+    let mut rows = Vec::new();
+    for r in results {
+        for (j, s) in r.overall.iter().enumerate() {
+            let mut row = vec![
+                r.steering.policy_name().to_string(),
+                r.steering.theta_loc().to_string(),
+                r.steering.sigma().to_string(),
+                r.theta_id[j].to_string(),
+                format!("{:.2} ± {:.2}", s.taps.mean(), s.taps.se()),
+                format!("{:.3} ± {:.3}", s.err_id.mean(), s.err_id.se()),
+            ];
+            row.extend(
+                s.err_loc
+                    .iter()
+                    .map(|e| format!("{:.3} ± {:.3}", e.mean(), e.se())),
+            );
+            rows.push(row);
+        }
+    }
+    (header, rows)
+}
+
+/// Merges shard folders of one sweep into `out`, giving the same tables and
+/// figures as an unsharded run.
+pub fn merge_solid(shards: &[PathBuf], out: &Path) -> Result<SolidOutcome> {
+    let Some(first) = shards.first() else {
+        return Err(ExperimentError::Merge {
+            reason: "no shard folders given".into(),
+        });
+    };
+    let base: SolidManifest = read_ron(&OutputDir::new(first).manifest())?;
+    let n = base.config.steering.len();
+    let mut found: Vec<Option<PathBuf>> = vec![None; n];
+    let mut timings = vec![None; n];
+    for dir in shards {
+        let d = OutputDir::new(dir);
+        let m: SolidManifest = read_ron(&d.manifest())?;
+        let mut probe = m.clone();
+        probe.shard = base.shard;
+        if let Some(reason) = base.difference(&probe) {
+            return Err(ExperimentError::Merge {
+                reason: format!(
+                    "{} is not a shard of the same sweep: {reason}",
+                    dir.display()
+                ),
+            });
+        }
+        for i in 0..n {
+            let f = d.config_file(i);
+            if f.exists() && found[i].is_none() {
+                found[i] = Some(f);
+                timings[i] = m.timings.configs_s.get(i).copied().flatten();
+            }
+        }
+    }
+    if let Some(i) = found.iter().position(Option::is_none) {
+        return Err(ExperimentError::Merge {
+            reason: format!("configuration {i} is in none of the shard folders"),
+        });
+    }
+    let out_dir = OutputDir::new(out);
+    out_dir.create()?;
+    let mut results = Vec::with_capacity(n);
+    for (i, f) in found.iter().enumerate() {
+        let r: SteeringResult = read_ron(f.as_ref().expect("checked above"))?;
+        write_ron(&out_dir.config_file(i), &r)?;
+        results.push(r);
+    }
+    let mut manifest = base;
+    manifest.shard = None;
+    manifest.timings.configs_s = timings;
+    manifest.timings.monte_carlo_s = manifest.timings.configs_s.iter().flatten().sum();
+    write_ron(&out_dir.manifest(), &manifest)?;
+    let checks = finalize(&out_dir, &manifest, &results)?;
+    Ok(SolidOutcome {
+        out: out.to_path_buf(),
+        results,
+        checks,
+        monte_carlo_s: manifest.timings.monte_carlo_s,
+    })
+}

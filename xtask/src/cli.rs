@@ -1,0 +1,156 @@
+//! Command-line arguments.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// abp: active Bayesian perception for robot touch.
+#[derive(Debug, Parser)]
+#[command(name = "cargo xtask", version, about)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub(crate) enum Command {
+    /// Run a sweep: the SOLID default, a RON config file, or a shipped one (`rl`, `hand`).
+    Sweep(Box<SweepArgs>),
+    /// Write the test-split likelihood matrix [n_test_taps, n_classes] of a dataset as .npy (float64).
+    Likelihood(LikelihoodArgs),
+    /// Build, inspect or report datasets.
+    Dataset(DatasetArgs),
+    /// Time the default sweep's Monte Carlo and the likelihood matrix (figures for the README).
+    Bench(BenchArgs),
+}
+
+/// Bin-range choice of the histogram model.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub(crate) enum RangeArg {
+    /// Each channel binned over its own training range.
+    PerChannel,
+    /// One range over all channels.
+    Global,
+}
+
+/// Histogram model options shared by `sweep` and `likelihood`.
+#[derive(Debug, Clone, Args)]
+pub(crate) struct ModelArgs {
+    /// Histogram bins per channel (default 100).
+    #[arg(long)]
+    pub(crate) bins: Option<usize>,
+    /// Regulariser added to every bin count (default 1e-3).
+    #[arg(long)]
+    pub(crate) epsilon: Option<f64>,
+    /// Bin edges per channel or global.
+    #[arg(long, value_enum)]
+    pub(crate) range: Option<RangeArg>,
+}
+
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub(crate) struct SweepArgs {
+    #[command(subcommand)]
+    pub(crate) sub: Option<SweepSub>,
+    /// RON config file, or `rl` / `hand` for the shipped configs; none = the SOLID default.
+    pub(crate) config: Option<String>,
+    /// Dataset folder in the standard format (overrides the config).
+    #[arg(long)]
+    pub(crate) dataset: Option<PathBuf>,
+    /// Identity thresholds, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub(crate) theta_id: Option<Vec<f64>>,
+    /// Location thresholds of the noise-free fixation runs, comma-separated (1 = passive).
+    #[arg(long, value_delimiter = ',')]
+    pub(crate) theta_loc: Option<Vec<f64>>,
+    /// Relocation noise values (class units), comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub(crate) sigma: Option<Vec<f64>>,
+    /// Fixation point X[,Y] in physical units.
+    #[arg(long, value_delimiter = ',')]
+    pub(crate) fixation: Option<Vec<f64>>,
+    /// Trials per configuration.
+    #[arg(long)]
+    pub(crate) trials: Option<usize>,
+    /// Run seed.
+    #[arg(long)]
+    pub(crate) seed: Option<u64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub(crate) threads: Option<usize>,
+    /// Output folder (default results/<sweep>).
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+    /// Skip configurations already finished in --out.
+    #[arg(long)]
+    pub(crate) resume: bool,
+    /// Run only shard I of N (I/N, 0-based).
+    #[arg(long)]
+    pub(crate) shard: Option<String>,
+    /// Also run the information-gain policy.
+    #[arg(long)]
+    pub(crate) info_gain: bool,
+    #[command(flatten)]
+    pub(crate) model: ModelArgs,
+}
+
+#[derive(Debug, Subcommand)]
+pub(crate) enum SweepSub {
+    /// Merge shard folders of one sweep into one output, identical to an unsharded run.
+    Merge {
+        /// Shard output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Merged output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct LikelihoodArgs {
+    /// Dataset folder.
+    #[arg(long)]
+    pub(crate) dataset: PathBuf,
+    /// Output .npy file.
+    #[arg(long)]
+    pub(crate) out: PathBuf,
+    #[command(flatten)]
+    pub(crate) model: ModelArgs,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct DatasetArgs {
+    #[command(subcommand)]
+    pub(crate) command: DatasetCommand,
+}
+
+#[derive(Debug, Subcommand)]
+pub(crate) enum DatasetCommand {
+    /// Print classes, taps per class and split, value ranges and problems found.
+    Info {
+        /// Dataset folder.
+        dir: PathBuf,
+    },
+    /// Build a dataset from its recipe in datasets/ (deterministic: same recipe, same bytes).
+    Build {
+        /// Recipe name (solid-2d, rl-1d, hand-6) or a recipe file.
+        name: Option<String>,
+        /// Build every embedded recipe.
+        #[arg(long)]
+        all: bool,
+        /// Output folder (default datasets/build/<name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct BenchArgs {
+    /// Trials per configuration (default: the paper's 5000).
+    #[arg(long)]
+    pub(crate) trials: Option<usize>,
+    /// Worker threads.
+    #[arg(long)]
+    pub(crate) threads: Option<usize>,
+}

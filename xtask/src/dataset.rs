@@ -1,0 +1,67 @@
+//! `cargo xtask dataset info|build`.
+
+use std::path::PathBuf;
+
+use abp_data::TapDtype;
+use abp_sim::Recipe;
+use anyhow::bail;
+
+use crate::cli::{DatasetArgs, DatasetCommand};
+use crate::workspace_root;
+
+pub(crate) fn run(args: DatasetArgs) -> anyhow::Result<()> {
+    match args.command {
+        DatasetCommand::Info { dir } => {
+            let report = abp_data::inspect(&dir);
+            print!("{report}");
+            if !report.is_ok() {
+                bail!(
+                    "{} problem(s) found in {}",
+                    report.problem_count(),
+                    dir.display()
+                );
+            }
+            Ok(())
+        }
+        DatasetCommand::Build { name, all, out } => {
+            let names: Vec<String> = match (name, all) {
+                (Some(n), false) => vec![n],
+                (None, true) => Recipe::builtin_names()
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect(),
+                _ => bail!("give one recipe name (or file), or --all"),
+            };
+            if names.len() > 1 && out.is_some() {
+                bail!("--out takes one dataset; with --all datasets go to datasets/build/<name>");
+            }
+            for n in names {
+                let path = PathBuf::from(&n);
+                let (recipe, stem) = if path.extension().is_some_and(|e| e == "ron") {
+                    let stem = path
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_else(|| n.clone());
+                    (Recipe::from_path(&path)?, stem)
+                } else {
+                    (Recipe::builtin(&n)?, n.clone())
+                };
+                let dir = out.clone().unwrap_or_else(|| {
+                    abp_experiment::builtin_dir(&workspace_root().join("datasets"), &stem)
+                });
+                let start = std::time::Instant::now();
+                let dataset = recipe.build()?;
+                dataset.write(&dir, TapDtype::F32)?;
+                println!(
+                    "built {stem}: {} train + {} test contacts, {} joint classes -> {} ({:.1} s)",
+                    dataset.train.len(),
+                    dataset.test.len(),
+                    dataset.space.len(),
+                    dir.display(),
+                    start.elapsed().as_secs_f64()
+                );
+            }
+            Ok(())
+        }
+    }
+}
