@@ -351,6 +351,7 @@ impl SweepFile {
     pub fn from_ron(text: &str, file: &std::path::Path) -> Result<Self> {
         ron::Options::default()
             .with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES)
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
             .from_str(text)
             .map_err(|e| ExperimentError::ConfigParse {
                 file: file.to_path_buf(),
