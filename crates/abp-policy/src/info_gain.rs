@@ -265,17 +265,18 @@ fn top_hypotheses(probs: &[f64], max: usize, order: &mut [u32]) -> usize {
 
 /// `marginal[i] = sum_l probs[l, i] * row[l, i]` (location-major, `N_id =
 /// marginal.len()`); returns the sum of `marginal`. Monomorphised for small
-/// `N_id` so the inner loop unrolls into independent accumulators.
+/// `N_id`: the products are summed into a `W = 4 N_id`-wide accumulator
+/// (element-wise, so it vectorises), folded per identity at the end.
 fn weigh_by_identity(probs: &[f64], row: &[f64], marginal: &mut [f64]) -> f64 {
     match marginal.len() {
-        1 => weigh_fixed::<1>(probs, row, marginal),
-        2 => weigh_fixed::<2>(probs, row, marginal),
-        3 => weigh_fixed::<3>(probs, row, marginal),
-        4 => weigh_fixed::<4>(probs, row, marginal),
-        5 => weigh_fixed::<5>(probs, row, marginal),
-        6 => weigh_fixed::<6>(probs, row, marginal),
-        7 => weigh_fixed::<7>(probs, row, marginal),
-        8 => weigh_fixed::<8>(probs, row, marginal),
+        1 => weigh_fixed::<1, 4>(probs, row, marginal),
+        2 => weigh_fixed::<2, 8>(probs, row, marginal),
+        3 => weigh_fixed::<3, 12>(probs, row, marginal),
+        4 => weigh_fixed::<4, 16>(probs, row, marginal),
+        5 => weigh_fixed::<5, 20>(probs, row, marginal),
+        6 => weigh_fixed::<6, 24>(probs, row, marginal),
+        7 => weigh_fixed::<7, 28>(probs, row, marginal),
+        8 => weigh_fixed::<8, 32>(probs, row, marginal),
         n_id => {
             marginal.fill(0.0);
             for (p, r) in probs.chunks_exact(n_id).zip(row.chunks_exact(n_id)) {
@@ -288,27 +289,28 @@ fn weigh_by_identity(probs: &[f64], row: &[f64], marginal: &mut [f64]) -> f64 {
     }
 }
 
-fn weigh_fixed<const N: usize>(probs: &[f64], row: &[f64], marginal: &mut [f64]) -> f64 {
-    let (p, _) = probs.as_chunks::<N>();
-    let (r, _) = row.as_chunks::<N>();
-    // Two interleaved accumulators per identity for more independent adds.
-    let (mut a, mut b) = ([0.0; N], [0.0; N]);
-    let mut pairs_p = p.chunks_exact(2);
-    let mut pairs_r = r.chunks_exact(2);
-    for (pp, rr) in (&mut pairs_p).zip(&mut pairs_r) {
-        for i in 0..N {
-            a[i] += pp[0][i] * rr[0][i];
-            b[i] += pp[1][i] * rr[1][i];
+/// [`weigh_by_identity`] for `N` identities with a `W = 4 N` accumulator.
+fn weigh_fixed<const N: usize, const W: usize>(
+    probs: &[f64],
+    row: &[f64],
+    marginal: &mut [f64],
+) -> f64 {
+    debug_assert_eq!(W, 4 * N);
+    let (p, p_tail) = probs.as_chunks::<W>();
+    let (r, r_tail) = row.as_chunks::<W>();
+    let mut acc = [0.0; W];
+    for (pc, rc) in p.iter().zip(r) {
+        for j in 0..W {
+            acc[j] += pc[j] * rc[j];
         }
     }
-    for (pp, rr) in pairs_p.remainder().iter().zip(pairs_r.remainder()) {
-        for i in 0..N {
-            a[i] += pp[i] * rr[i];
-        }
+    // The tail holds whole locations (lengths are multiples of N).
+    for (j, (pv, rv)) in p_tail.iter().zip(r_tail).enumerate() {
+        acc[j] += pv * rv;
     }
     let mut total = 0.0;
     for i in 0..N {
-        marginal[i] = a[i] + b[i];
+        marginal[i] = (acc[i] + acc[N + i]) + (acc[2 * N + i] + acc[3 * N + i]);
         total += marginal[i];
     }
     total
