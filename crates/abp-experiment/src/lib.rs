@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 pub mod config;
+pub mod dataset_report;
 mod environment;
 mod episode;
 mod error;
