@@ -174,15 +174,22 @@ impl SweepProtocol {
         Ok(self.counts()?.iter().map(|c| c.taps_per_class).product())
     }
 
-    /// The location axes (origin 0, step = class width, in mm) this sweep labels.
+    /// The location axes this sweep labels: origin `start_mm` (class values are robot
+    /// coordinates), step = class width, unit mm.
     pub fn location_axes(&self) -> Result<Vec<abp_core::LocationAxis>> {
         let counts = self.counts()?;
         self.axes
             .iter()
             .zip(counts)
             .map(|(ax, c)| {
-                abp_core::LocationAxis::new(ax.name.clone(), "mm", 0.0, ax.class_mm, c.classes)
-                    .map_err(HwError::from)
+                abp_core::LocationAxis::new(
+                    ax.name.clone(),
+                    "mm",
+                    ax.start_mm,
+                    ax.class_mm,
+                    c.classes,
+                )
+                .map_err(HwError::from)
             })
             .collect()
     }

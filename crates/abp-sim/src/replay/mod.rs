@@ -1,0 +1,9 @@
+//! Replay backends: the papers' "virtual environment" over a recorded dataset split.
+
+mod hand;
+mod index;
+mod tapper;
+
+pub use hand::ReplayHand;
+pub use index::ReplayIndex;
+pub use tapper::ReplayTapper;
