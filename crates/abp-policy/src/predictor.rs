@@ -1,6 +1,8 @@
 //! The predictive model of the next contact used by information gain:
 //! representative likelihood rows per (action, hypothesis class).
 
+use std::sync::Arc;
+
 use crate::exploration::check_n_actions;
 use crate::{PolicyError, Result};
 
@@ -29,9 +31,10 @@ pub struct ContactPredictor {
     n_actions: usize,
     n_classes: usize,
     /// Row ranges: pair `p = a * n_classes + c` owns rows `offsets[p]..offsets[p + 1]`.
-    offsets: Vec<usize>,
-    /// Linear rows, `n_classes` entries each, every row's maximum 1.
-    rows: Vec<f64>,
+    offsets: Arc<[usize]>,
+    /// Linear rows, `n_classes` entries each, every row's maximum 1. Shared, so
+    /// cloning a predictor (one policy per Monte Carlo worker) copies no rows.
+    rows: Arc<[f64]>,
 }
 
 impl ContactPredictor {
@@ -187,8 +190,8 @@ impl ContactPredictorBuilder {
         Ok(ContactPredictor {
             n_actions: self.n_actions,
             n_classes: self.n_classes,
-            offsets,
-            rows: self.rows.concat(),
+            offsets: offsets.into(),
+            rows: self.rows.concat().into(),
         })
     }
 }
