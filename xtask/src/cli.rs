@@ -143,6 +143,22 @@ pub(crate) enum DatasetCommand {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Write SVG figures (paper 000 Figs. 3-4) and the single-contact accuracy per location.
+    Report {
+        /// Dataset folder.
+        dir: PathBuf,
+        /// Output folder (default <DIR>/report).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Identity label for the sweep figure (default: the first).
+        #[arg(long)]
+        identity: Option<String>,
+        /// Per-tap summary plotted: peak or mean.
+        #[arg(long, default_value = "peak")]
+        summary: String,
+        #[command(flatten)]
+        model: crate::cli::ModelArgs,
+    },
 }
 
 #[derive(Debug, Args)]

@@ -3,10 +3,13 @@
 use std::path::PathBuf;
 
 use abp_data::TapDtype;
+use abp_experiment::dataset_report::{DatasetReportOptions, write_dataset_report};
+use abp_model::HistogramParams;
 use abp_sim::Recipe;
 use anyhow::bail;
 
 use crate::cli::{DatasetArgs, DatasetCommand};
+use crate::likelihood::model_params;
 use crate::workspace_root;
 
 pub(crate) fn run(args: DatasetArgs) -> anyhow::Result<()> {
@@ -21,6 +24,45 @@ pub(crate) fn run(args: DatasetArgs) -> anyhow::Result<()> {
                     dir.display()
                 );
             }
+            Ok(())
+        }
+        DatasetCommand::Report {
+            dir,
+            out,
+            identity,
+            summary,
+            model,
+        } => {
+            let manifest = abp_data::Manifest::read(&dir)?;
+            let identity = match identity {
+                None => 0,
+                Some(label) => manifest
+                    .identity
+                    .labels
+                    .iter()
+                    .position(|l| *l == label)
+                    .ok_or_else(|| {
+                        anyhow::anyhow!(
+                            "--identity {label:?} is not one of {:?}",
+                            manifest.identity.labels
+                        )
+                    })?,
+            };
+            let options = DatasetReportOptions {
+                identity,
+                summary: summary
+                    .parse()
+                    .map_err(|e| anyhow::anyhow!("--summary: {e}"))?,
+                model: model_params(HistogramParams::default(), &model),
+            };
+            let out = out.unwrap_or_else(|| dir.join("report"));
+            let report = write_dataset_report(&dir, &out, &options)?;
+            print!("{report}");
+            println!(
+                "report: {}",
+                out.join(abp_experiment::dataset_report::REPORT_HTML)
+                    .display()
+            );
             Ok(())
         }
         DatasetCommand::Build { name, all, out } => {

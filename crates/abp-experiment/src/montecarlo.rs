@@ -12,7 +12,10 @@ use std::sync::Arc;
 
 use abp_core::{ClassSpace, stream_rng};
 use abp_filter::Belief;
-use abp_policy::{FixationNoiseParams, FixationParams, FixationPoint, FixationWithNoise, Policy};
+use abp_policy::{
+    ContactPredictor, FixationNoiseParams, FixationParams, FixationPoint, FixationWithNoise,
+    InfoGainMoveParams, InfoGainMoves, MoveTargets, Policy,
+};
 use abp_sim::{ReplayIndex, ReplayTapper};
 use rand::RngExt;
 use rayon::prelude::*;
@@ -37,6 +40,40 @@ pub struct ReplaySetup {
     pub index: Arc<ReplayIndex>,
     /// Likelihood rows of `split`, one per recorded contact.
     pub table: Arc<LikelihoodTable>,
+    /// Predictive rows for information-gain policies (`None` until built).
+    pub predictor: Option<ContactPredictor>,
+}
+
+impl ReplaySetup {
+    /// Adds a contact predictor for information gain: `k` log-likelihood rows per
+    /// joint class, taken from `rows` (one row per contact of `labels`, e.g. the
+    /// training split scored by the model), spread over each class's contacts.
+    pub fn with_predictor(
+        mut self,
+        rows: &abp_model::LikelihoodMatrix,
+        labels: &abp_core::ContactSet,
+        k: usize,
+    ) -> Result<Self> {
+        let by_class = labels.indices_by_class(&self.space);
+        let n = self.space.len();
+        let mut builder = ContactPredictor::builder(1, n)?;
+        for (c, list) in by_class.iter().enumerate() {
+            if list.is_empty() {
+                return Err(ExperimentError::MissingClasses {
+                    dataset: "training split".into(),
+                    split: "train",
+                    count: 1,
+                    example: format!("joint class {c}"),
+                });
+            }
+            for j in 0..k.min(list.len()) {
+                let t = list[j * list.len() / k.min(list.len())];
+                builder.push_log_row(0, c, rows.row(t))?;
+            }
+        }
+        self.predictor = Some(builder.build()?);
+        Ok(self)
+    }
 }
 
 /// Parameters of one Monte Carlo run.
@@ -135,12 +172,14 @@ pub fn trial_start(space: &ClassSpace, seed: u64, trial: u64) -> (usize, usize) 
     (location, identity)
 }
 
-/// Builds the policy of a steering configuration.
+/// Builds the policy of a steering configuration. Information gain needs
+/// `setup.predictor` (see [`ReplaySetup::with_predictor`]).
 pub fn build_policy(
-    space: &ClassSpace,
+    setup: &ReplaySetup,
     steering: &Steering,
     fixation: &[f64],
 ) -> Result<Box<dyn Policy>> {
+    let space = &setup.space;
     Ok(match *steering {
         Steering::Fixation { theta_loc, sigma } if sigma > 0.0 => {
             let sigmas = vec![sigma; space.location().n_axes()];
@@ -152,11 +191,24 @@ pub fn build_policy(
             &FixationParams::new(fixation, theta_loc),
         )?),
         Steering::InfoGain => {
-            return Err(ExperimentError::Unsupported {
-                what: "information-gain steering".into(),
-            });
+            let Some(predictor) = &setup.predictor else {
+                return Err(ExperimentError::Unsupported {
+                    what: "information-gain steering without a contact predictor".into(),
+                });
+            };
+            Box::new(InfoGainMoves::new(
+                space,
+                predictor.clone(),
+                &info_gain_params(space),
+            )?)
         }
     })
+}
+
+/// Information-gain parameters of the SOLID sweep: candidate targets every
+/// second class on each axis (plus staying put), default pruning.
+pub fn info_gain_params(space: &ClassSpace) -> InfoGainMoveParams {
+    InfoGainMoveParams::new(MoveTargets::Stride(vec![2; space.location().n_axes()]))
 }
 
 /// Runs one steering configuration.
@@ -179,7 +231,7 @@ pub fn run_steering_observed(
     let n_thr = params.theta_id.len();
     let key = steering.seed_key();
     // Fail early (and once) on a bad configuration rather than in every worker.
-    build_policy(space, steering, &params.fixation)?;
+    build_policy(setup, steering, &params.fixation)?;
     let replay = ReplayTapper::new(Arc::clone(&setup.index), 0)?;
     let outcomes: Vec<Result<TrialOutcome>> = (0..params.trials as u64)
         .into_par_iter()
@@ -187,10 +239,18 @@ pub fn run_steering_observed(
             || {
                 let env = ReplayEnvironment::new(replay.clone(), &setup.table, space.location());
                 let scratch = EpisodeScratch::new(Belief::uniform(space));
-                (env, scratch)
+                (
+                    build_policy(setup, steering, &params.fixation).ok(),
+                    env,
+                    scratch,
+                )
             },
-            |(env, scratch), trial| {
-                let mut policy = build_policy(space, steering, &params.fixation)?;
+            |(policy, env, scratch), trial| {
+                let policy = policy
+                    .as_mut()
+                    .ok_or_else(|| ExperimentError::Unsupported {
+                        what: "a policy that fails to build on a worker".into(),
+                    })?;
                 let (start_location, identity) = trial_start(space, params.seed, trial);
                 env.start(
                     identity,

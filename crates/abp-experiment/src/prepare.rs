@@ -79,6 +79,7 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
             Arc::new(dataset.test.clone()),
         )?),
         table: Arc::new(table),
+        predictor: None,
     };
     Ok(Prepared {
         dir: dir.to_path_buf(),

@@ -135,3 +135,24 @@ fn decision_time_grows_with_threshold_and_active_beats_passive() {
         "no active trajectory reached the fixation class"
     );
 }
+
+#[test]
+fn information_gain_runs_deterministically_and_needs_a_predictor() {
+    let (_dir, prepared) = setup();
+    let p = params(vec![0.5, 0.9]);
+    let err = run_steering(&prepared.setup, &Steering::InfoGain, &p).unwrap_err();
+    assert!(err.to_string().contains("predictor"), "{err}");
+    let train_rows = prepared
+        .model
+        .likelihood_matrix(&prepared.dataset.train)
+        .unwrap();
+    let setup = prepared
+        .setup
+        .clone()
+        .with_predictor(&train_rows, &prepared.dataset.train, 2)
+        .unwrap();
+    let one = in_pool(1, || run_steering(&setup, &Steering::InfoGain, &p).unwrap());
+    let two = in_pool(2, || run_steering(&setup, &Steering::InfoGain, &p).unwrap());
+    assert_eq!(one, two);
+    assert!(one.overall[1].taps.mean() >= one.overall[0].taps.mean());
+}

@@ -124,8 +124,19 @@ pub fn run_solid_sweep(
     observer: &dyn SweepObserver,
 ) -> Result<SolidOutcome> {
     let dir = resolve_dataset(&config.dataset, &options.datasets_root)?;
-    let prepared = prepare_replay(&dir, &config.model)?;
+    let mut prepared = prepare_replay(&dir, &config.model)?;
     let resolved = config.resolve(&prepared.setup.space)?;
+    if resolved
+        .steering
+        .contains(&crate::config::Steering::InfoGain)
+    {
+        let rows = prepared.model.likelihood_matrix(&prepared.dataset.train)?;
+        prepared.setup =
+            prepared
+                .setup
+                .clone()
+                .with_predictor(&rows, &prepared.dataset.train, 2)?;
+    }
     let out = OutputDir::new(&options.out);
     let mut manifest = SolidManifest {
         kind: "solid".into(),

@@ -1,0 +1,235 @@
+//! The brute-force map of paper 001 Fig. 5: mean identity error and decision time
+//! of every arm `(theta_id, x_fix)` by Monte Carlo over the replay environment,
+//! and the fixed-arm decision-time distribution and trajectories of Fig. 4.
+//!
+//! One episode per (fixation point, trial) serves every threshold exactly (the
+//! policy never reads `theta_id`, see [`crate::run_episode`]), so 16 fixation
+//! points x 10,000 episodes give 10,000 episodes for each of the 208 arms. The
+//! optimum arm for any `alpha / beta` follows from the means without rerunning.
+
+use abp_core::derive_seed;
+use serde::{Deserialize, Serialize};
+
+use super::arms::ArmSet;
+use crate::Result;
+use crate::config::Steering;
+use crate::montecarlo::{MonteCarloParams, OutcomeStats, ReplaySetup, run_steering_observed};
+use crate::observer::SweepObserver;
+
+/// Seed-path key of the brute-force streams (kept apart from the learning streams,
+/// so the map is an independent estimate of the arm means).
+const BRUTE_KEY: u64 = 0x4252_5554_45;
+
+/// Mean outcome of every arm.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BruteForceMap {
+    /// The arms.
+    pub arms: ArmSet,
+    /// Episodes per arm.
+    pub episodes: usize,
+    /// Statistics per arm (index as [`ArmSet::arm`]): decision time `T` (contacts),
+    /// identity error `e` (identity units, mm of rod diameter) and location error.
+    pub cells: Vec<OutcomeStats>,
+}
+
+/// The best arm for one `alpha / beta` and its mean outcome.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Optimum {
+    /// `alpha / beta`.
+    pub ratio: f64,
+    /// The arm.
+    pub arm: usize,
+    /// Its threshold.
+    pub theta_id: f64,
+    /// Its fixation point (physical units).
+    pub fixation: f64,
+    /// Mean decision time (contacts).
+    pub taps: f64,
+    /// Mean identity error.
+    pub err_id: f64,
+    /// Mean reward `-ratio * taps - err_id` (Eq. 9 with `beta = 1`).
+    pub reward: f64,
+    /// Whether every fixation point of the optimal threshold gives the same mean
+    /// reward (the decision comes before any move, so `x_fix` is irrelevant).
+    pub fixation_irrelevant: bool,
+}
+
+impl BruteForceMap {
+    /// Mean reward of every arm for `alpha / beta = ratio`: paper 001 Eq. (9),
+    /// `r = -alpha T - beta e`, divided by `beta`.
+    pub fn arm_means(&self, ratio: f64) -> Vec<f64> {
+        self.cells
+            .iter()
+            .map(|c| -ratio * c.taps.mean() - c.err_id.mean())
+            .collect()
+    }
+
+    /// The arm of largest mean reward for `ratio` (lowest arm index on ties).
+    pub fn optimum(&self, ratio: f64) -> Optimum {
+        let means = self.arm_means(ratio);
+        let mut arm = 0;
+        for (a, &m) in means.iter().enumerate() {
+            if m > means[arm] {
+                arm = a;
+            }
+        }
+        let n_fix = self.arms.fixation().len();
+        let row = &means[(arm / n_fix) * n_fix..(arm / n_fix + 1) * n_fix];
+        let fixation_irrelevant = row.iter().all(|&m| (m - means[arm]).abs() <= 1e-12);
+        let c = &self.cells[arm];
+        Optimum {
+            ratio,
+            arm,
+            theta_id: self.arms.theta_of(arm),
+            fixation: self.arms.fixation_of(arm),
+            taps: c.taps.mean(),
+            err_id: c.err_id.mean(),
+            reward: means[arm],
+            fixation_irrelevant,
+        }
+    }
+}
+
+/// Decision times and trajectories of one fixed arm (paper 001 Fig. 4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FixedArmRun {
+    /// The arm.
+    pub arm: usize,
+    /// Its threshold.
+    pub theta_id: f64,
+    /// Its fixation point (physical units).
+    pub fixation: f64,
+    /// `histogram[T]`: episodes that decided after `T` contacts.
+    pub histogram: Vec<u64>,
+    /// The first trajectories: true location class per contact, up to the decision.
+    pub trajectories: Vec<Vec<usize>>,
+}
+
+impl FixedArmRun {
+    /// `(mean, sample skewness)` of the decision time.
+    pub fn moments(&self) -> (f64, f64) {
+        let n: u64 = self.histogram.iter().sum();
+        if n == 0 {
+            return (0.0, 0.0);
+        }
+        let n = n as f64;
+        let weighted = |f: &dyn Fn(f64) -> f64| -> f64 {
+            self.histogram
+                .iter()
+                .enumerate()
+                .map(|(t, &c)| c as f64 * f(t as f64))
+                .sum::<f64>()
+                / n
+        };
+        let mean = weighted(&|t| t);
+        let m2 = weighted(&|t| (t - mean).powi(2));
+        let m3 = weighted(&|t| (t - mean).powi(3));
+        let skew = if m2 > 0.0 { m3 / m2.powf(1.5) } else { 0.0 };
+        (mean, skew)
+    }
+}
+
+/// The brute-force part of the sweep: the map and the fixed-arm run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BruteForce {
+    /// Mean outcome of every arm.
+    pub map: BruteForceMap,
+    /// Fig. 4 data.
+    pub fixed: FixedArmRun,
+}
+
+/// Parameters of [`run_brute_force`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct BruteForceParams {
+    /// Episodes per fixation point.
+    pub episodes: usize,
+    /// Contact cap per episode.
+    pub max_contacts: u32,
+    /// Run seed.
+    pub seed: u64,
+    /// The arm of Fig. 4.
+    pub fixed_arm: usize,
+    /// Trajectories kept for Fig. 4A.
+    pub trajectories: usize,
+}
+
+/// Runs the brute-force map: for each fixation point, `episodes` fully active,
+/// noise-free fixation episodes (`theta_loc = 0`, paper 001 Eqs. 6-8) from
+/// uniformly random starts, each recording the decision at every threshold.
+///
+/// Episode `k` starts from the same (location, rod) and draws the same contact
+/// stream for every fixation point (common random numbers), from streams of
+/// the run seed; results are bit-identical for any thread count.
+pub fn run_brute_force(
+    setup: &ReplaySetup,
+    arms: &ArmSet,
+    params: &BruteForceParams,
+    observer: &dyn SweepObserver,
+) -> Result<BruteForce> {
+    let (fixed_row, fixed_col) = arms.cell(params.fixed_arm)?;
+    let steering = Steering::Fixation {
+        theta_loc: 0.0,
+        sigma: 0.0,
+    };
+    let n_fix = arms.fixation().len();
+    let mut cells = vec![OutcomeStats::default(); arms.len()];
+    let mut fixed = None;
+    for (x, &fix) in arms.fixation().iter().enumerate() {
+        let mc = MonteCarloParams {
+            theta_id: arms.theta_id().to_vec(),
+            fixation: vec![fix],
+            trials: params.episodes,
+            seed: derive_seed(params.seed, &[BRUTE_KEY]),
+            max_contacts: params.max_contacts,
+            trajectories: if x == fixed_col { params.episodes } else { 0 },
+        };
+        let result = run_steering_observed(setup, &steering, &mc, observer)?;
+        for (d, stats) in result.overall.into_iter().enumerate() {
+            cells[d * n_fix + x] = stats;
+        }
+        if x == fixed_col {
+            let theta = arms.theta_id()[fixed_row];
+            let mut histogram = vec![0u64; params.max_contacts as usize + 1];
+            let mut trajectories = Vec::with_capacity(params.trajectories);
+            for t in &result.trajectories {
+                // Eq. (5): the first contact whose largest identity marginal exceeds theta.
+                let stop = t
+                    .max_identity
+                    .iter()
+                    .position(|&m| m > theta)
+                    .map_or(t.max_identity.len(), |p| p + 1);
+                histogram[stop] += 1;
+                if trajectories.len() < params.trajectories {
+                    trajectories.push(t.true_location[..stop].to_vec());
+                }
+            }
+            while histogram.len() > 1 && histogram.last() == Some(&0) {
+                histogram.pop();
+            }
+            fixed = Some(FixedArmRun {
+                arm: params.fixed_arm,
+                theta_id: theta,
+                fixation: fix,
+                histogram,
+                trajectories,
+            });
+        }
+    }
+    let fixed = fixed.ok_or(crate::ExperimentError::AxesMismatch {
+        what: "fixed arm fixation index".into(),
+        expected: n_fix,
+        found: fixed_col,
+    })?;
+    Ok(BruteForce {
+        map: BruteForceMap {
+            arms: arms.clone(),
+            episodes: params.episodes,
+            cells,
+        },
+        fixed,
+    })
+}
