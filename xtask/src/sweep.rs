@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use abp_experiment::config::{DatasetSource, SolidSweepConfig, SweepFile};
 use abp_experiment::output::Shard;
 use abp_experiment::report::checks_text;
+use abp_experiment::rl::{FixationSet, RlSweepConfig, run_rl_sweep};
 use abp_experiment::solid::{SweepOptions, merge_solid, run_solid_sweep};
 use anyhow::bail;
 
@@ -13,10 +14,15 @@ use crate::likelihood::model_params;
 use crate::progress::Progress;
 use crate::{git_revision, workspace_root};
 
-fn solid_config(args: &SweepArgs) -> anyhow::Result<(SolidSweepConfig, String)> {
-    let (mut config, name) = match args.config.as_deref() {
-        None => (SolidSweepConfig::default(), "solid".to_string()),
-        Some(shipped @ ("rl" | "hand")) => {
+/// The sweep a command line asks for (before flag overrides) and its output name.
+fn load(args: &SweepArgs) -> anyhow::Result<(SweepFile, String)> {
+    Ok(match args.config.as_deref() {
+        None => (
+            SweepFile::Solid(SolidSweepConfig::default()),
+            "solid".to_string(),
+        ),
+        Some("rl") => (SweepFile::Rl(RlSweepConfig::shipped()?), "rl".to_string()),
+        Some(shipped @ "hand") => {
             bail!("the shipped `{shipped}` sweep is not available yet in this version of abp")
         }
         Some(file) => {
@@ -25,11 +31,81 @@ fn solid_config(args: &SweepArgs) -> anyhow::Result<(SolidSweepConfig, String)> 
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "sweep".into());
-            match SweepFile::read(&path)? {
-                SweepFile::Solid(c) => (c, name),
-            }
+            (SweepFile::read(&path)?, name)
         }
+    })
+}
+
+/// Applies the flags that mean something for the RL sweep; refuses the others.
+fn rl_config(args: &SweepArgs, mut config: RlSweepConfig) -> anyhow::Result<RlSweepConfig> {
+    for (flag, set) in [
+        ("--theta-loc", args.theta_loc.is_some()),
+        ("--sigma", args.sigma.is_some()),
+        ("--info-gain", args.info_gain),
+        ("--shard", args.shard.is_some()),
+    ] {
+        if set {
+            bail!("{flag} does not apply to the rl sweep");
+        }
+    }
+    if let Some(d) = &args.dataset {
+        config.dataset = DatasetSource::Dir(d.clone());
+    }
+    config.model = model_params(config.model, &args.model);
+    if let Some(t) = &args.theta_id {
+        config.theta_id.clone_from(t);
+    }
+    if let Some(f) = &args.fixation {
+        config.fixation = FixationSet::Points(f.clone());
+    }
+    if let Some(n) = args.trials {
+        config.learning_run.trials = n;
+        config.risk_sweep.trials = n;
+        config.comparison.trials = n;
+    }
+    if let Some(s) = args.seed {
+        config.seed = s;
+    }
+    Ok(config)
+}
+
+fn run_rl(args: &SweepArgs, config: RlSweepConfig, name: &str) -> anyhow::Result<()> {
+    let config = rl_config(args, config)?;
+    let options = SweepOptions {
+        out: args
+            .out
+            .clone()
+            .unwrap_or_else(|| workspace_root().join("results").join(name)),
+        resume: args.resume,
+        shard: None,
+        threads: args.threads,
+        git_revision: git_revision(),
+        datasets_root: workspace_root().join("datasets"),
     };
+    let progress = Progress::new();
+    let outcome = run_rl_sweep(&config, &options, &progress);
+    progress.finish();
+    let outcome = outcome?;
+    let t = &outcome.timings;
+    let secs = |v: Option<f64>| v.map_or("n/a".to_string(), |s| format!("{s:.2} s"));
+    println!(
+        "brute-force map {} (target <= 20 s), learning run {}, risk sweep {} (target <= 60 s), learner comparison {}; {} part(s) resumed",
+        secs(t.brute_force_s),
+        secs(t.learning_run_s),
+        secs(t.risk_sweep_s),
+        secs(t.comparison_s),
+        outcome.skipped
+    );
+    print!("{}", checks_text(&outcome.checks));
+    println!("report: {}", outcome.out.join("report.html").display());
+    Ok(())
+}
+
+fn solid_config(
+    args: &SweepArgs,
+    mut config: SolidSweepConfig,
+    name: String,
+) -> anyhow::Result<(SolidSweepConfig, String)> {
     if let Some(d) = &args.dataset {
         config.dataset = DatasetSource::Dir(d.clone());
     }
@@ -66,7 +142,10 @@ pub(crate) fn run(args: SweepArgs) -> anyhow::Result<()> {
         print!("{}", checks_text(&outcome.checks));
         return Ok(());
     }
-    let (config, name) = solid_config(&args)?;
+    let (config, name) = match load(&args)? {
+        (SweepFile::Solid(c), name) => solid_config(&args, c, name)?,
+        (SweepFile::Rl(c), name) => return run_rl(&args, c, &name),
+    };
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let out = args.out.clone().unwrap_or_else(|| {
         let mut n = name.clone();

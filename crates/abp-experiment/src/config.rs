@@ -341,9 +341,12 @@ pub fn check_fixation(space: &ClassSpace, fixation: &[f64]) -> Result<()> {
 /// A sweep configuration file: the kind of sweep, then its fields, e.g.
 /// `Solid(theta_id: [0.5, 0.9], trials: 1000)`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[allow(clippy::large_enum_variant)] // parsed once per run: the variants' sizes do not matter
 pub enum SweepFile {
     /// A SOLID sweep (paper 000).
     Solid(SolidSweepConfig),
+    /// The reinforcement-learning sweep (paper 001).
+    Rl(crate::rl::RlSweepConfig),
 }
 
 impl SweepFile {

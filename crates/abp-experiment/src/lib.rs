@@ -13,6 +13,7 @@ pub mod output;
 mod prepare;
 pub mod report;
 mod results;
+pub mod rl;
 pub mod solid;
 mod stats;
 

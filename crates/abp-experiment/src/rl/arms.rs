@@ -68,10 +68,8 @@ impl ArmSet {
     /// Errors: an empty list, a threshold outside `[0, 1]`, a fixation point
     /// outside the grid or two in the same class, a space without exactly one axis.
     pub fn new(space: &ClassSpace, theta_id: &[f64], fixation: &[f64]) -> Result<Self> {
-        let bad = |field: &'static str, reason: String| ExperimentError::InvalidConfig {
-            field,
-            reason,
-        };
+        let bad =
+            |field: &'static str, reason: String| ExperimentError::InvalidConfig { field, reason };
         let grid = space.location();
         if grid.n_axes() != 1 {
             return Err(bad(

@@ -18,7 +18,7 @@ use crate::observer::SweepObserver;
 
 /// Seed-path key of the brute-force streams (kept apart from the learning streams,
 /// so the map is an independent estimate of the arm means).
-const BRUTE_KEY: u64 = 0x4252_5554_45;
+const BRUTE_KEY: u64 = 0x0042_5255_5445;
 
 /// Mean outcome of every arm.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -533,18 +533,14 @@ mod tests {
 
     #[test]
     fn even_ratios_exclude_zero_and_end_at_max() {
-        let v = RiskRatios::Even {
-            count: 4,
-            max: 0.4,
-        }
-        .values();
+        let v = RiskRatios::Even { count: 4, max: 0.4 }.values();
         assert_eq!(v, vec![0.1, 0.2, 0.30000000000000004, 0.4]);
     }
 
     #[test]
     fn ron_forms_of_learners_and_ratios() {
-        let text = "Rl(risk_sweep: (ratios: List([0.1, 0.3]), learner: GridGpUcb((exploration: 1.0))), \
-                    comparison: (learners: [OptimisticGreedy(()), Ucb1((reward_scale: 2.0))]), \
+        let text = "Rl(risk_sweep: (ratios: List([0.1, 0.3]), learner: GridGpUcb(exploration: 1.0)), \
+                    comparison: (learners: [OptimisticGreedy(), Ucb1(reward_scale: 2.0)]), \
                     fixation: Points([4.0, 8.0]))";
         let SweepFile::Rl(c) = SweepFile::from_ron(text, std::path::Path::new("t.ron")).unwrap()
         else {

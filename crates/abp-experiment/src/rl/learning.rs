@@ -29,10 +29,10 @@ use crate::montecarlo::ReplaySetup;
 use crate::observer::SweepObserver;
 use crate::{ExperimentError, Result};
 
-const START_KEY: u64 = 0x524c_5354_4152_54;
+const START_KEY: u64 = 0x0052_4c53_5441_5254;
 const CONTACT_KEY: u64 = 0x524c_434f_4e54;
-const POLICY_KEY: u64 = 0x524c_504f_4c;
-const LEARNER_KEY: u64 = 0x524c_4c45_4152_4e;
+const POLICY_KEY: u64 = 0x0052_4c50_4f4c;
+const LEARNER_KEY: u64 = 0x0052_4c4c_4541_524e;
 
 /// The outcome of one pull (one perceptual decision).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -325,14 +325,7 @@ pub fn run_block(
                 params.max_contacts,
                 params.seed,
             )?;
-            let trace = run_learner(
-                &mut bandit,
-                spec,
-                ratio,
-                params.trials,
-                repeat,
-                observer,
-            )?;
+            let trace = run_learner(&mut bandit, spec, ratio, params.trials, repeat, observer)?;
             trace.summarise(
                 params.map,
                 ratio,
