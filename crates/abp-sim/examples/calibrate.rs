@@ -44,6 +44,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = HistogramModel::train(&data.space, &data.train, &params.check()?)?;
     let m = model.likelihood_matrix(&data.test)?;
     single_tap(&data.space, &m, data.test.classes());
+    if !matches!(recipe.protocol, abp_sim::Protocol::Sweep(_)) {
+        return Ok(());
+    }
     let trials = std::env::var("ABP_TRIALS")
         .ok()
         .and_then(|v| v.parse().ok())

@@ -195,3 +195,29 @@ fn hand_contacts_are_noisy_transients_settling_at_contact() {
         }
     }
 }
+
+mod invariants {
+    use abp_hw::{CartesianTapper, Position};
+    use abp_sim::{TapperSim, TapperSimParams};
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+        #[test]
+        fn any_tap_is_finite_normalised_and_reproducible(
+            x in 0.0f64..=20.0, y in 0.0f64..=4.0, rod in 0usize..5, seed in any::<u64>()
+        ) {
+            let p = TapperSimParams::default();
+            let at = Position::new(&[x, y]).unwrap();
+            let mut a = TapperSim::new(&p, seed).unwrap();
+            let mut b = TapperSim::new(&p, seed).unwrap();
+            a.set_object(rod).unwrap();
+            b.set_object(rod).unwrap();
+            let ta = a.tap_at(&at).unwrap();
+            prop_assert_eq!((ta.samples(), ta.channels()), (50, 12));
+            prop_assert!(ta.values().iter().all(|v| v.is_finite() && v.abs() <= 1.0));
+            prop_assert_eq!(ta, b.tap_at(&at).unwrap());
+            prop_assert_eq!(a.position(), at);
+        }
+    }
+}

@@ -15,6 +15,9 @@ const SENSOR_KEY: u64 = 0x5E45_0000;
 /// Fine time step of the continuous-time sensor dynamics, s.
 const FINE_DT_S: f64 = 1e-3;
 
+/// Entries of the tabulated cross-pad integrals (linear interpolation in between).
+const TABLE_SIZE: usize = 2048;
+
 /// The precomputed tapper physics; shareable between sessions (read-only).
 #[derive(Debug, Clone)]
 pub struct TapperModel {
@@ -23,10 +26,18 @@ pub struct TapperModel {
     u: Vec<f64>,
     /// Fingertip rise `s_F(u)` at each `u`, mm (S1).
     rise_u: Vec<f64>,
-    /// Cross-pad rise `s_W(v)` at each `v`, mm (S1).
-    rise_v: Vec<f64>,
-    /// Receptive-field weights `w_k(u_i, v_j) dA`, index `(i * nv + j) * K + k` (S4).
-    weights: Vec<f64>,
+    /// Along-pad receptive-field factors times the grid step: centre
+    /// `h G_c(u_i - u_k)` at `2 (i K + k)`, surround `h eta G_s(u_i - u_k)` at `2 (i K + k) + 1` (S4).
+    field_u: Vec<f64>,
+    /// Column (distinct `v`) of each taxel.
+    column: Vec<usize>,
+    /// Number of distinct taxel columns.
+    columns: usize,
+    /// Cross-pad integrals `I(b) = int p(b - s_W(v)) G(v - v_c) dv` tabulated on
+    /// `b = t * table_step`: centre at `2 (t C + c)`, surround at `2 (t C + c) + 1` (S4).
+    table: Vec<f64>,
+    /// Spacing of `table` in `b`, mm.
+    table_step: f64,
     /// Fixed gain `g_k` times the overall scale (counts per unit pressure).
     gain: Vec<f64>,
     /// Fixed resting reading per taxel, counts.
@@ -61,22 +72,51 @@ impl TapperModel {
                 u * u / (2.0 * p.length_radius_mm) + beyond * beyond / (2.0 * p.edge_radius_mm)
             })
             .collect();
-        let half_w = 0.5 * p.fingertip_width_mm;
-        let nv = (2.0 * half_w / h).floor() as usize + 1;
-        let v: Vec<f64> = (0..nv).map(|j| -half_w + j as f64 * h).collect();
-        let rise_v = v
-            .iter()
-            .map(|&v| v * v / (2.0 * p.width_radius_mm))
-            .collect();
         let k_n = p.taxels.len();
         let (sc, ss, eta) = (p.rf_sigma_mm, p.surround_sigma_mm, p.surround_weight);
-        let mut weights = vec![0.0; nu * nv * k_n];
+        let gauss = |d: f64, s: f64| (-d * d / (2.0 * s * s)).exp();
+        let mut field_u = vec![0.0; 2 * nu * k_n];
         for (i, &ui) in u.iter().enumerate() {
-            for (j, &vj) in v.iter().enumerate() {
-                for (k, t) in p.taxels.iter().enumerate() {
-                    let r2 = (ui - t.u_mm).powi(2) + (vj - t.v_mm).powi(2);
-                    let w = (-r2 / (2.0 * sc * sc)).exp() - eta * (-r2 / (2.0 * ss * ss)).exp();
-                    weights[(i * nv + j) * k_n + k] = w * h * h;
+            for (k, t) in p.taxels.iter().enumerate() {
+                field_u[2 * (i * k_n + k)] = h * gauss(ui - t.u_mm, sc);
+                field_u[2 * (i * k_n + k) + 1] = h * eta * gauss(ui - t.u_mm, ss);
+            }
+        }
+        // Distinct taxel columns (v values) and the cross-pad integral tables.
+        let mut col_v: Vec<f64> = Vec::new();
+        let column = p
+            .taxels
+            .iter()
+            .map(|t| {
+                col_v.iter().position(|&v| v == t.v_mm).unwrap_or_else(|| {
+                    col_v.push(t.v_mm);
+                    col_v.len() - 1
+                })
+            })
+            .collect();
+        let columns = col_v.len();
+        // b never exceeds the deepest indentation: D0 plus the jitter and drift tails.
+        let b_max = p.depth_at_y0_mm + 1.0 + 8.0 * (p.depth_jitter_mm + p.session_drift_mm);
+        let table_step = b_max / (TABLE_SIZE - 1) as f64;
+        let half_w = 0.5 * p.fingertip_width_mm;
+        let nv = (2.0 * half_w / h).ceil() as usize + 1;
+        let hv = 2.0 * half_w / (nv - 1) as f64;
+        let d_s = p.saturation_depth_mm;
+        let mut table = vec![0.0; 2 * TABLE_SIZE * columns];
+        for t in 1..TABLE_SIZE {
+            let b = t as f64 * table_step;
+            for j in 0..nv {
+                let v = -half_w + j as f64 * hv;
+                let pen = b - v * v / (2.0 * p.width_radius_mm);
+                if pen <= 0.0 {
+                    continue;
+                }
+                // Trapezoid weights at the pad edges.
+                let wv = if j == 0 || j == nv - 1 { 0.5 * hv } else { hv };
+                let pr = wv * pen / (1.0 + pen / d_s);
+                for (c, &vc) in col_v.iter().enumerate() {
+                    table[2 * (t * columns + c)] += pr * gauss(v - vc, sc);
+                    table[2 * (t * columns + c) + 1] += pr * gauss(v - vc, ss);
                 }
             }
         }
@@ -94,8 +134,11 @@ impl TapperModel {
             params: p.clone(),
             u,
             rise_u,
-            rise_v,
-            weights,
+            field_u,
+            column,
+            columns,
+            table,
+            table_step,
             gain: vec![1.0; k_n],
             baseline,
         };
@@ -139,8 +182,13 @@ impl TapperModel {
     /// Static pressure read by each taxel (before gains) at `M` indentation levels
     /// `delta_m = (m + 1) D / M` of a rod of radius `radius` whose closest point is at
     /// `u_c` along the fingertip, for a tap of maximum indentation `depth` (S3)-(S4):
-    /// `A_k(delta) = sum_ij p(pen_ij) w_k(u_i, v_j) dA`,
+    /// `A_k(delta) = int int p(pen(u, v)) w_k(u, v) du dv`,
     /// `pen = delta - s_F(u) - s_W(v) - s_R(u - u_c)`, `p(pen) = pen / (1 + pen / d_s)`.
+    ///
+    /// The Gaussian fields are separable, so the `v` integral depends on `u` only
+    /// through `b(u) = delta - s_F(u) - s_R(u - u_c)`: it is tabulated once per taxel
+    /// column (`TABLE_SIZE` entries, linear interpolation) and the `u` integral is a
+    /// sum over the grid of step `grid_step_mm`.
     ///
     /// `out[m * K + k]` receives `A_k(delta_m)`; `out.len() == M * K`.
     pub fn pressure_levels(&self, u_c: f64, depth: f64, radius: f64, out: &mut [f64]) {
@@ -149,40 +197,43 @@ impl TapperModel {
             return;
         }
         let k_n = self.taxels();
+        let c_n = self.columns;
         let m_n = self.levels();
         let step = depth / m_n as f64;
-        let nv = self.rise_v.len();
-        let d_s = self.params.saturation_depth_mm;
         let h = self.params.grid_step_mm;
         let u0 = self.u[0];
         let i_lo = (((u_c - radius - u0) / h).floor().max(0.0)) as usize;
         let i_hi = ((((u_c + radius - u0) / h).ceil()) as usize + 1).min(self.u.len());
+        let last = (self.table.len() / (2 * c_n)) - 1;
         for i in i_lo..i_hi {
             let Some(drop) = rod_drop(radius, self.u[i] - u_c) else {
                 continue;
             };
-            let base = depth - self.rise_u[i] - drop;
-            if base <= 0.0 {
+            let base_full = depth - self.rise_u[i] - drop;
+            if base_full <= 0.0 {
                 continue;
             }
-            for j in 0..nv {
-                let pen_full = base - self.rise_v[j];
-                if pen_full <= 0.0 {
+            let fu = &self.field_u[2 * i * k_n..2 * (i + 1) * k_n];
+            // Level m indents base_full - (M - 1 - m) * step along this line of the pad.
+            let first = (m_n - 1).saturating_sub((base_full / step).ceil() as usize - 1);
+            for m in first..m_n {
+                let b = base_full - (m_n - 1 - m) as f64 * step;
+                if b <= 0.0 {
                     continue;
                 }
-                let w = &self.weights[(i * nv + j) * k_n..(i * nv + j + 1) * k_n];
-                // Level m indents pen_full - (M - 1 - m) * step at this point.
-                let first = (m_n - 1).saturating_sub((pen_full / step).ceil() as usize - 1);
-                for m in first..m_n {
-                    let pen = pen_full - (m_n - 1 - m) as f64 * step;
-                    if pen <= 0.0 {
-                        continue;
-                    }
-                    let p = pen / (1.0 + pen / d_s);
-                    let row = &mut out[m * k_n..(m + 1) * k_n];
-                    for (o, &wk) in row.iter_mut().zip(w) {
-                        *o += p * wk;
-                    }
+                let pos = b / self.table_step;
+                let t = (pos.floor() as usize).min(last - 1);
+                let f = (pos - t as f64).min(1.0);
+                let (lo, hi) = (
+                    &self.table[2 * t * c_n..2 * (t + 1) * c_n],
+                    &self.table[2 * (t + 1) * c_n..2 * (t + 2) * c_n],
+                );
+                let row = &mut out[m * k_n..(m + 1) * k_n];
+                for (k, o) in row.iter_mut().enumerate() {
+                    let c = self.column[k];
+                    let centre = lo[2 * c] + f * (hi[2 * c] - lo[2 * c]);
+                    let surround = lo[2 * c + 1] + f * (hi[2 * c + 1] - lo[2 * c + 1]);
+                    *o += fu[2 * k] * centre - fu[2 * k + 1] * surround;
                 }
             }
         }
@@ -356,6 +407,39 @@ mod tests {
         m.peak_counts_at(p.centre_x_mm, 0.0, 12.0, &mut out);
         let max = out.iter().copied().fold(0.0, f64::max);
         assert!((max - p.peak_counts).abs() < 1e-9 * p.peak_counts, "{max}");
+    }
+
+    fn peaks(p: &TapperSimParams, x: f64, y: f64, d: f64) -> Vec<f64> {
+        let m = TapperModel::new(p, 1).unwrap();
+        let mut out = vec![0.0; m.taxels()];
+        m.peak_counts_at(x, y, d, &mut out);
+        out
+    }
+
+    #[test]
+    fn grid_and_depth_levels_are_converged() {
+        let base = TapperSimParams::default();
+        let fine_grid = TapperSimParams {
+            grid_step_mm: base.grid_step_mm / 2.0,
+            ..base.clone()
+        };
+        let fine_levels = TapperSimParams {
+            depth_levels: 64,
+            ..base.clone()
+        };
+        for (x, y, d) in [(10.0, 0.0, 12.0), (3.0, 2.0, 4.0), (17.5, 3.6, 8.0)] {
+            let a = peaks(&base, x, y, d);
+            let scale = a.iter().copied().fold(0.0, f64::max);
+            for (name, other) in [("grid", &fine_grid), ("levels", &fine_levels)] {
+                let b = peaks(other, x, y, d);
+                for (va, vb) in a.iter().zip(&b) {
+                    assert!(
+                        (va - vb).abs() < 0.01 * scale,
+                        "{name} ({x}, {y}, {d}): {va} vs {vb} of {scale}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

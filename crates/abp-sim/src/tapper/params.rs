@@ -63,7 +63,7 @@ pub fn default_taxels() -> Vec<TaxelSpec> {
 /// | `surround_weight` | 0.1 | surround weight `eta` (negative readings) | `[0, (sigma_c/sigma_s)^2)` |
 /// | `depth_at_y0_mm` | 5.5 | indentation at the closest point at `y = 0`, `D0` | > 0 |
 /// | `saturation_depth_mm` | 2.0 | foam saturation depth `d_s` | > 0 |
-/// | `grid_step_mm` | 0.25 | contact integration grid step | `(0, 1]` |
+/// | `grid_step_mm` | 0.05 | contact integration grid step (along `u`) | `(0, 1]` |
 /// | `samples` | 50 | samples per tap | >= 1 |
 /// | `sample_rate_hz` | 50 | sampling rate | > 0 |
 /// | `tap_speed_mm_s` | 50 | fingertip speed during the tap, `v_tap` | > 0 |
@@ -176,7 +176,7 @@ impl Default for TapperSimParams {
             surround_weight: 0.1,
             depth_at_y0_mm: 5.5,
             saturation_depth_mm: 2.0,
-            grid_step_mm: 0.25,
+            grid_step_mm: 0.05,
             samples: 50,
             sample_rate_hz: 50.0,
             tap_speed_mm_s: 50.0,
