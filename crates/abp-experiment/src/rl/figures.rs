@@ -122,20 +122,6 @@ pub(super) fn draw_all(
 
     // Fig. 4.
     let fixed = &results.brute_force.fixed;
-    let mut traj: Vec<Series> = fixed
-        .trajectories
-        .iter()
-        .map(|t| {
-            faint(
-                BLACK,
-                0.35,
-                t.iter()
-                    .enumerate()
-                    .map(|(c, &l)| ((c + 1) as f64, axis.value(l), 0.0))
-                    .collect(),
-            )
-        })
-        .collect();
     let longest = fixed
         .trajectories
         .iter()
@@ -143,7 +129,18 @@ pub(super) fn draw_all(
         .max()
         .unwrap_or(1)
         .max(2) as f64;
-    traj.push(hline("x_fix", 1.0, longest, fixed.fixation));
+    // The fixation point first, so the trajectories are drawn over it.
+    let mut traj = vec![hline("x_fix", 1.0, longest, fixed.fixation)];
+    traj.extend(fixed.trajectories.iter().map(|t| {
+        faint(
+            BLACK,
+            0.35,
+            t.iter()
+                .enumerate()
+                .map(|(c, &l)| ((c + 1) as f64, axis.value(l), 0.0))
+                .collect(),
+        )
+    }));
     let total: u64 = fixed.histogram.iter().sum();
     let mut steps = Vec::new();
     for (t, &n) in fixed.histogram.iter().enumerate() {
@@ -256,8 +253,8 @@ pub(super) fn draw_all(
     };
     let learnt = |label: &str, values: Vec<f64>, target: f64| {
         vec![
-            faint(BLACK, 0.99, smoothed(values)).with_label(label),
             hline("brute-force optimum", 1.0, n.max(2.0), target),
+            faint(BLACK, 0.99, smoothed(values)).with_label(label),
         ]
     };
     let fig6 = [
@@ -304,7 +301,7 @@ pub(super) fn draw_all(
         .enumerate()
         .map(|(i, (t, y, s))| panel(t, "trial", &y, s, i == 0))
         .collect();
-    draw_panels(&out.file("fig6.svg"), &panels, 2, 3, (440, 320))?;
+    draw_panels(&out.file("fig6.svg"), &panels, 2, 3, (640, 320))?;
     figures.push((
         "fig6.svg".into(),
         format!(
@@ -341,7 +338,7 @@ pub(super) fn draw_all(
     };
     let window = config.final_window;
     let learnt_label = format!("last {window} trials (mean ± SD)");
-    let fig7 = vec![
+    let mut fig7 = vec![
         panel(
             "A  final identity error",
             "alpha/beta",
@@ -430,6 +427,10 @@ pub(super) fn draw_all(
             false,
         ),
     ];
+    // The optimum first, so the learnt lines are drawn over it.
+    for p in &mut fig7 {
+        p.series.rotate_right(1);
+    }
     draw_panels(&out.file("fig7.svg"), &fig7, 2, 3, (440, 320))?;
     figures.push((
         "fig7.svg".into(),
@@ -476,7 +477,7 @@ pub(super) fn draw_all(
             )
         })
         .collect();
-    draw_panels(&out.file("regret.svg"), &panels, 1, n_r.max(1), (440, 340))?;
+    draw_panels(&out.file("regret.svg"), &panels, 1, n_r.max(1), (640, 360))?;
     figures.push((
         "regret.svg".into(),
         format!(

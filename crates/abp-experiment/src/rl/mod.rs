@@ -361,7 +361,8 @@ pub fn run_rl_sweep(
             ..previous.timings
         };
     }
-    out.create()?;
+    let parts = out.file("parts");
+    std::fs::create_dir_all(&parts).map_err(crate::error::io_err(&parts))?;
     write_ron(&out.manifest(), &manifest)?;
     let pool = build_pool(options.threads)?;
     let setup = &prepared.setup;
