@@ -483,3 +483,35 @@ fn bad_input_is_a_clear_error() {
         Err(ExperimentError::Unsupported { .. })
     ));
 }
+
+mod optimum_invariants {
+    use abp_core::{ClassSpace, Identity, LocationAxis};
+    use abp_experiment::rl::ArmSet;
+    use proptest::prelude::*;
+
+    fn arms() -> ArmSet {
+        let space = ClassSpace::new(
+            vec![LocationAxis::new("x", "mm", 0.0, 1.0, 4).unwrap()],
+            Identity::labelled("rod", ["a", "b"]).unwrap(),
+        )
+        .unwrap();
+        ArmSet::new(&space, &[0.2, 0.5, 0.9], &[0.0, 1.0, 2.0, 3.0]).unwrap()
+    }
+
+    proptest! {
+        /// The optimum is the best arm mean, and (comparative statics of Eq. 9) its mean
+        /// decision time never rises as alpha/beta grows, whatever the map.
+        #[test]
+        fn optimum_is_the_best_mean_and_its_time_falls_with_the_ratio(
+            outcomes in proptest::collection::vec((1.0f64..50.0, 0.0f64..8.0), 12),
+            r1 in 0.0f64..1.0,
+            dr in 0.0f64..1.0,
+        ) {
+            let map = super::map_from(arms(), &outcomes);
+            let (lo, hi) = (map.optimum(r1), map.optimum(r1 + dr));
+            let best = map.arm_means(r1).into_iter().fold(f64::NEG_INFINITY, f64::max);
+            prop_assert_eq!(lo.reward, best);
+            prop_assert!(hi.taps <= lo.taps + 1e-9, "{lo:?} -> {hi:?}");
+        }
+    }
+}
