@@ -39,6 +39,13 @@ pub trait Environment {
     fn true_location(&self) -> usize;
 }
 
+/// Location class of coordinate `v` on `axis`; the top edge of the range (and
+/// anything beyond it) belongs to the last class, anything below to the first.
+fn class_on(axis: &abp_core::LocationAxis, v: f64) -> usize {
+    axis.class_of(v)
+        .unwrap_or_else(|| if v < axis.origin { 0 } else { axis.classes - 1 })
+}
+
 /// Centre of location class `coords` as a tapper position.
 pub(crate) fn class_centre(grid: &LocationGrid, coords: &[usize]) -> Result<Position> {
     let mut mm = [0.0; abp_core::MAX_AXES];
@@ -181,10 +188,11 @@ impl<T: CartesianTapper> Environment for TapperEnvironment<'_, T> {
         }
         let target = self.tapper.workspace().clamp(&target)?;
         let reached = self.tapper.move_to(&target)?;
+        // The executed move is the change of location class, the quantity the belief tracks.
         let mut executed = ClassMove::zero(grid.n_axes());
         for (a, axis) in grid.axes().iter().enumerate() {
-            let moved = (reached.as_mm()[a] - before.as_mm()[a]) / axis.step;
-            executed.deltas_mut()[a] = moved.round() as i64;
+            executed.deltas_mut()[a] = class_on(axis, reached.as_mm()[a]) as i64
+                - class_on(axis, before.as_mm()[a]) as i64;
         }
         Ok(executed)
     }
