@@ -23,6 +23,8 @@ pub enum Evidence<'a> {
     LogLikelihood(&'a [f64]),
     /// `P(z_t | c_n)` up to a constant factor (e.g. `exp(ll - max ll)` precomputed).
     Likelihood(&'a [f64]),
+    /// A likelihood row checked when its table was built (the replay fast path).
+    Checked(abp_filter::CheckedRow<'a>),
 }
 
 /// A source of contacts that can move the sensor on the location grid.
@@ -95,7 +97,12 @@ impl<'a> ReplayEnvironment<'a> {
 impl Environment for ReplayEnvironment<'_> {
     fn observe(&mut self) -> Result<Evidence<'_>> {
         let index = self.tapper.tap_index()?;
-        Ok(Evidence::Likelihood(self.table.row(index)))
+        let row = self.table.row(index).ok_or(ExperimentError::AxesMismatch {
+            what: "likelihood table rows".into(),
+            expected: index + 1,
+            found: self.table.rows(),
+        })?;
+        Ok(Evidence::Checked(row))
     }
 
     fn execute(&mut self, requested: &ClassMove) -> Result<ClassMove> {

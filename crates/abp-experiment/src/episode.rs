@@ -101,6 +101,7 @@ pub fn run_episode<E: Environment + ?Sized, P: Policy + ?Sized>(
     while contacts < max_contacts && next < thresholds.len() {
         match env.observe()? {
             Evidence::Likelihood(row) => belief.update_lik(row)?,
+            Evidence::Checked(row) => belief.update_checked(row)?,
             Evidence::LogLikelihood(row) => belief.update_log(row)?,
         };
         contacts += 1;

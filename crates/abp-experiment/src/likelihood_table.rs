@@ -5,6 +5,7 @@
 //! cancels in the normalisation of Eq. (3). Exponentiating once per recorded
 //! contact instead of once per use makes each Bayes update a multiply-add.
 
+use abp_filter::{CheckedRow, LikelihoodRows};
 use abp_model::LikelihoodMatrix;
 
 use crate::{ExperimentError, Result};
@@ -12,9 +13,7 @@ use crate::{ExperimentError, Result};
 /// Linear-domain likelihood rows, one per recorded contact of a split.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LikelihoodTable {
-    rows: usize,
-    cols: usize,
-    data: Vec<f64>,
+    rows: LikelihoodRows,
 }
 
 impl LikelihoodTable {
@@ -35,21 +34,24 @@ impl LikelihoodTable {
                 if v < 1e-300 { 0.0 } else { v }
             }));
         }
-        Ok(Self { rows, cols, data })
+        // Checked once here, so the Bayes updates of the replay trust the rows.
+        Ok(Self {
+            rows: LikelihoodRows::new(cols, data)?,
+        })
     }
 
     /// Number of rows (recorded contacts).
     pub fn rows(&self) -> usize {
-        self.rows
+        self.rows.rows()
     }
 
     /// Number of columns (joint classes).
     pub fn cols(&self) -> usize {
-        self.cols
+        self.rows.cols()
     }
 
-    /// Row `t`.
-    pub fn row(&self, t: usize) -> &[f64] {
-        &self.data[t * self.cols..(t + 1) * self.cols]
+    /// Row `t`, or `None` past the last row.
+    pub fn row(&self, t: usize) -> Option<CheckedRow<'_>> {
+        self.rows.row(t)
     }
 }

@@ -45,6 +45,14 @@ pub(crate) fn weigh_linear(prior: &[f64], lik: &[f64], out: &mut [f64]) -> f64 {
     sum(out)
 }
 
+/// `out[n] = prior[n] * lik[n]` with a single-precision row; returns the sum of `out`.
+pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f64 {
+    for ((o, &p), &l) in out.iter_mut().zip(prior).zip(lik) {
+        *o = p * f64::from(l);
+    }
+    sum(out)
+}
+
 /// Smallest and largest entries of `xs` (`+inf`, `-inf` if empty) and a probe
 /// that is NaN iff some entry is NaN or infinite.
 pub(crate) fn range_and_probe(xs: &[f64]) -> (f64, f64, f64) {

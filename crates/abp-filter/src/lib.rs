@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 mod belief;
+mod checked;
 mod decision;
 mod error;
 mod exp;
@@ -10,5 +11,6 @@ mod shift;
 mod update;
 
 pub use belief::Belief;
+pub use checked::{CheckedRow, LikelihoodRows};
 pub use decision::{move_decision, stop_decision};
 pub use error::{FilterError, Result};

@@ -1,0 +1,163 @@
+//! Likelihood rows checked once, for engines that reuse them many times.
+//!
+//! A Monte Carlo engine replays the same recorded contacts thousands of times;
+//! checking every entry of a row at every update costs as much as the update
+//! itself. [`LikelihoodRows`] checks all rows when it is built ("parse, don't
+//! validate"), and [`Belief::update_checked`] then trusts them. Rows are stored
+//! in `f32`: a replayed row is read from memory at every contact, and halving
+//! its size speeds the update up (likelihoods are estimates; single precision,
+//! with its ~1e-7 relative rounding, is far below their own uncertainty).
+
+use crate::{Belief, FilterError, Result, kernel};
+
+/// A table of linear-domain likelihood rows (`rows x cols`, row-major, `f32`),
+/// every entry finite and non-negative, checked at construction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LikelihoodRows {
+    cols: usize,
+    data: Vec<f32>,
+}
+
+/// One row of a [`LikelihoodRows`] table: known to be finite and non-negative.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckedRow<'a>(&'a [f32]);
+
+impl CheckedRow<'_> {
+    /// The entries.
+    pub fn values(&self) -> &[f32] {
+        self.0
+    }
+}
+
+impl LikelihoodRows {
+    /// Checks and wraps `data` (`data.len() / cols` rows of `cols` entries),
+    /// rounding each entry to `f32` (entries below `f32::MIN_POSITIVE` become 0).
+    ///
+    /// Errors: `cols == 0` or a length that is not a multiple of `cols`
+    /// ([`FilterError::ShapeMismatch`]); a NaN, infinite, negative or
+    /// `f32`-overflowing entry ([`FilterError::InvalidLikelihood`], `index` within its row).
+    pub fn new(cols: usize, data: Vec<f64>) -> Result<Self> {
+        if cols == 0 || !data.len().is_multiple_of(cols) {
+            return Err(FilterError::ShapeMismatch {
+                what: "likelihood table",
+                expected: cols.max(1) * (data.len() / cols.max(1)),
+                found: data.len(),
+            });
+        }
+        if let Some(pos) = data
+            .iter()
+            .position(|v| !(v.is_finite() && *v >= 0.0 && *v <= f64::from(f32::MAX)))
+        {
+            return Err(FilterError::InvalidLikelihood {
+                index: pos % cols,
+                value: data[pos],
+            });
+        }
+        let data = data
+            .iter()
+            .map(|&v| {
+                let f = v as f32;
+                if f < f32::MIN_POSITIVE { 0.0 } else { f }
+            })
+            .collect();
+        Ok(Self { cols, data })
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.data.len() / self.cols
+    }
+
+    /// Entries per row (joint classes).
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// Row `t`, or `None` past the last row.
+    pub fn row(&self, t: usize) -> Option<CheckedRow<'_>> {
+        self.data
+            .get(t * self.cols..(t + 1) * self.cols)
+            .map(CheckedRow)
+    }
+}
+
+impl Belief {
+    /// [`Belief::update_lik`] with a row checked when its table was built: the
+    /// same belief and return value, without re-checking every entry.
+    ///
+    /// Errors (belief unchanged): a row of the wrong length, or a normaliser that
+    /// is zero or underflows ([`FilterError::DegenerateBelief`]).
+    pub fn update_checked(&mut self, row: CheckedRow<'_>) -> Result<f64> {
+        self.check_row("likelihood row", row.0.len())?;
+        let total = kernel::weigh_linear_f32(&self.probs, row.0, &mut self.scratch);
+        self.commit_scratch(total)?;
+        Ok(total.ln())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use abp_core::{ClassSpace, Identity, LocationAxis};
+    use proptest::prelude::*;
+
+    use super::*;
+
+    fn space() -> ClassSpace {
+        ClassSpace::new(
+            vec![LocationAxis::new("x", "mm", 0.0, 1.0, 4).unwrap()],
+            Identity::labelled("rod", ["a", "b", "c"]).unwrap(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn bad_tables_are_rejected() {
+        assert!(matches!(
+            LikelihoodRows::new(0, vec![]),
+            Err(FilterError::ShapeMismatch { .. })
+        ));
+        assert!(matches!(
+            LikelihoodRows::new(3, vec![1.0; 4]),
+            Err(FilterError::ShapeMismatch { .. })
+        ));
+        let err = LikelihoodRows::new(2, vec![1.0, 0.5, 0.2, f64::NAN]).unwrap_err();
+        assert!(
+            matches!(err, FilterError::InvalidLikelihood { index: 1, .. }),
+            "{err}"
+        );
+        assert!(LikelihoodRows::new(2, vec![1.0, -0.5]).is_err());
+        let t = LikelihoodRows::new(2, vec![1.0, 0.5, 0.2, 0.0]).unwrap();
+        assert_eq!(t.rows(), 2);
+        assert!(t.row(2).is_none());
+    }
+
+    #[test]
+    fn wrong_length_and_degenerate_rows_leave_the_belief_unchanged() {
+        let mut b = Belief::uniform(&space());
+        let short = LikelihoodRows::new(3, vec![1.0; 3]).unwrap();
+        assert!(b.update_checked(short.row(0).unwrap()).is_err());
+        let zero = LikelihoodRows::new(12, vec![0.0; 12]).unwrap();
+        assert!(matches!(
+            b.update_checked(zero.row(0).unwrap()),
+            Err(FilterError::DegenerateBelief { .. })
+        ));
+        assert_eq!(b, Belief::uniform(&space()));
+    }
+
+    proptest! {
+        #[test]
+        fn checked_update_equals_the_checking_update(rows in prop::collection::vec(prop::collection::vec(0.0f64..1.0, 12), 1..6)) {
+            let flat: Vec<f64> = rows.iter().flatten().map(|v| v + 1e-3).collect();
+            let table = LikelihoodRows::new(12, flat).unwrap();
+            let (mut a, mut b) = (Belief::uniform(&space()), Belief::uniform(&space()));
+            for t in 0..table.rows() {
+                let row = table.row(t).unwrap();
+                let la = a.update_checked(row).unwrap();
+                let wide: Vec<f64> = row.values().iter().map(|&v| f64::from(v)).collect();
+                let lb = b.update_lik(&wide).unwrap();
+                prop_assert_eq!(la, lb);
+            }
+            prop_assert_eq!(a, b);
+        }
+    }
+}
