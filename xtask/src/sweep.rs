@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use abp_experiment::config::{DatasetSource, SolidSweepConfig, SweepFile};
+use abp_experiment::hand::{HandSweepConfig, run_hand_sweep};
 use abp_experiment::output::Shard;
 use abp_experiment::report::checks_text;
 use abp_experiment::rl::{FixationSet, RlSweepConfig, run_rl_sweep};
@@ -22,9 +23,10 @@ fn load(args: &SweepArgs) -> anyhow::Result<(SweepFile, String)> {
             "solid".to_string(),
         ),
         Some("rl") => (SweepFile::Rl(RlSweepConfig::shipped()?), "rl".to_string()),
-        Some(shipped @ "hand") => {
-            bail!("the shipped `{shipped}` sweep is not available yet in this version of abp")
-        }
+        Some("hand") => (
+            SweepFile::Hand(HandSweepConfig::shipped()?),
+            "hand".to_string(),
+        ),
         Some(file) => {
             let path = PathBuf::from(file);
             let name = path
@@ -101,6 +103,67 @@ fn run_rl(args: &SweepArgs, config: RlSweepConfig, name: &str) -> anyhow::Result
     Ok(())
 }
 
+/// Applies the flags that mean something for the hand sweep; refuses the others.
+fn hand_config(args: &SweepArgs, mut config: HandSweepConfig) -> anyhow::Result<HandSweepConfig> {
+    for (flag, set) in [
+        ("--theta-loc", args.theta_loc.is_some()),
+        ("--sigma", args.sigma.is_some()),
+        ("--fixation", args.fixation.is_some()),
+        ("--info-gain", args.info_gain),
+        ("--shard", args.shard.is_some()),
+    ] {
+        if set {
+            bail!("{flag} does not apply to the hand sweep");
+        }
+    }
+    if let Some(d) = &args.dataset {
+        config.dataset = DatasetSource::Dir(d.clone());
+    }
+    config.model = model_params(config.model, &args.model);
+    if let Some(t) = &args.theta_id {
+        config.theta.clone_from(t);
+    }
+    if let Some(n) = args.trials {
+        config.simulated.trials = n;
+    }
+    if let Some(s) = args.seed {
+        config.seed = s;
+    }
+    Ok(config)
+}
+
+fn run_hand(args: &SweepArgs, config: HandSweepConfig, name: &str) -> anyhow::Result<()> {
+    let config = hand_config(args, config)?;
+    let options = SweepOptions {
+        out: args
+            .out
+            .clone()
+            .unwrap_or_else(|| workspace_root().join("results").join(name)),
+        resume: args.resume,
+        shard: None,
+        threads: args.threads,
+        git_revision: git_revision(),
+        datasets_root: workspace_root().join("datasets"),
+    };
+    let progress = Progress::new();
+    let outcome = run_hand_sweep(&config, &options, &progress);
+    progress.finish();
+    let outcome = outcome?;
+    let t = &outcome.timings;
+    let secs = |v: Option<f64>| v.map_or("n/a".to_string(), |s| format!("{s:.2} s"));
+    println!(
+        "prepare {:.2} s, predictor {}, simulated environment {} (target <= 60 s), live hand {}; {} part(s) resumed",
+        t.prepare_s,
+        secs(t.predictor_s),
+        secs(t.simulated_s),
+        secs(t.live_s),
+        outcome.skipped
+    );
+    print!("{}", checks_text(&outcome.checks));
+    println!("report: {}", outcome.out.join("report.html").display());
+    Ok(())
+}
+
 fn solid_config(
     args: &SweepArgs,
     mut config: SolidSweepConfig,
@@ -145,6 +208,7 @@ pub(crate) fn run(args: SweepArgs) -> anyhow::Result<()> {
     let (config, name) = match load(&args)? {
         (SweepFile::Solid(c), name) => solid_config(&args, c, name)?,
         (SweepFile::Rl(c), name) => return run_rl(&args, c, &name),
+        (SweepFile::Hand(c), name) => return run_hand(&args, c, &name),
     };
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let out = args.out.clone().unwrap_or_else(|| {

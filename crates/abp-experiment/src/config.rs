@@ -347,6 +347,8 @@ pub enum SweepFile {
     Solid(SolidSweepConfig),
     /// The reinforcement-learning sweep (paper 001).
     Rl(crate::rl::RlSweepConfig),
+    /// The Barrett-hand exploration sweep (paper 002).
+    Hand(crate::hand::HandSweepConfig),
 }
 
 impl SweepFile {

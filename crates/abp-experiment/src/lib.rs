@@ -6,6 +6,7 @@ mod environment;
 mod episode;
 mod error;
 pub mod figures;
+pub mod hand;
 mod likelihood_table;
 pub mod montecarlo;
 mod observer;

@@ -184,7 +184,11 @@ impl Default for HandSweepConfig {
             model: HistogramParams::default(),
             object_model: ObjectModel::default(),
             theta: hand_thresholds(),
-            policies: vec![HandPolicy::Random, HandPolicy::Intrinsic, HandPolicy::InfoGain],
+            policies: vec![
+                HandPolicy::Random,
+                HandPolicy::Intrinsic,
+                HandPolicy::InfoGain,
+            ],
             initial_deg: vec![0.0, 120.0, 240.0],
             stop_in_initial: false,
             max_contacts: 30,
@@ -317,7 +321,9 @@ pub fn initial_classes(
             if !(deg.is_finite() && deg >= lo && deg <= hi) {
                 return Err(invalid(
                     FIELD,
-                    format!("the {hand} cannot reach orientation {deg} deg (wrist range [{lo}, {hi}] deg)"),
+                    format!(
+                        "the {hand} cannot reach orientation {deg} deg (wrist range [{lo}, {hi}] deg)"
+                    ),
                 ));
             }
         }
@@ -348,7 +354,10 @@ impl HandSweepConfig {
     pub fn shipped() -> Result<Self> {
         match SweepFile::from_ron(SHIPPED, std::path::Path::new("configs/hand.ron"))? {
             SweepFile::Hand(c) => Ok(c),
-            _ => Err(invalid("kind", "the shipped hand config is not a `Hand(...)` sweep")),
+            _ => Err(invalid(
+                "kind",
+                "the shipped hand config is not a `Hand(...)` sweep",
+            )),
         }
     }
 
@@ -382,7 +391,11 @@ impl HandSweepConfig {
             .iter()
             .map(|o| o.label.clone())
             .collect();
-        check_object_set(&space.identity().labels, &sim_labels, "the live hand simulator")?;
+        check_object_set(
+            &space.identity().labels,
+            &sim_labels,
+            "the live hand simulator",
+        )?;
         let replay_hi = axis.origin + axis.span();
         let (sim_lo, sim_hi) = (live_simulator.wrist_min_deg, live_simulator.wrist_max_deg);
         if let Some(c) = (0..axis.classes).find(|&c| {
@@ -421,7 +434,10 @@ impl HandSweepConfig {
         if let Unvisited::Interest(v) = self.intrinsic.unvisited
             && !v.is_finite()
         {
-            return Err(invalid("intrinsic.unvisited", format!("interest {v} must be finite")));
+            return Err(invalid(
+                "intrinsic.unvisited",
+                format!("interest {v} must be finite"),
+            ));
         }
         self.info_gain.params().check()?;
         if !self.info_gain.training_rows && self.info_gain.resimulated == 0 {
@@ -475,6 +491,9 @@ mod tests {
 
     #[test]
     fn shipped_config_parses_and_equals_the_defaults() {
-        assert_eq!(HandSweepConfig::shipped().unwrap(), HandSweepConfig::default());
+        assert_eq!(
+            HandSweepConfig::shipped().unwrap(),
+            HandSweepConfig::default()
+        );
     }
 }

@@ -80,7 +80,12 @@ impl HandEnvironment for ReplayHandEnvironment<'_> {
         self.hand
             .rotate_wrist(Degrees(self.orientations_deg[action]))?;
         let t = self.hand.grasp_index()?;
-        Ok(Evidence::Likelihood(self.table.row(t)))
+        let row = self.table.row(t).ok_or(ExperimentError::AxesMismatch {
+            what: "replay likelihood table rows".into(),
+            expected: t + 1,
+            found: self.table.rows(),
+        })?;
+        Ok(Evidence::Checked(row))
     }
 }
 

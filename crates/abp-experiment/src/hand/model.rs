@@ -27,7 +27,9 @@ pub enum ObjectModel {
 pub fn check_object_set(model: &[String], test: &[String], test_source: &str) -> Result<()> {
     let differ = |reason: String| ExperimentError::InvalidConfig {
         field: "objects",
-        reason: format!("the model was trained on a different object set than {test_source}: {reason}"),
+        reason: format!(
+            "the model was trained on a different object set than {test_source}: {reason}"
+        ),
     };
     if let Some(k) = (0..model.len().min(test.len())).find(|&k| model[k] != test[k]) {
         return Err(differ(format!(
@@ -233,11 +235,21 @@ mod tests {
         let e = check_object_set(&a, &labels(&["box", "cube"]), "the test split")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("object 2") && e.contains("\"ball\"") && e.contains("\"cube\""), "{e}");
-        let e = check_object_set(&a, &labels(&["box", "ball", "cone"]), "the live hand simulator")
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("\"cone\"") && e.contains("live hand simulator"), "{e}");
+        assert!(
+            e.contains("object 2") && e.contains("\"ball\"") && e.contains("\"cube\""),
+            "{e}"
+        );
+        let e = check_object_set(
+            &a,
+            &labels(&["box", "ball", "cone"]),
+            "the live hand simulator",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("\"cone\"") && e.contains("live hand simulator"),
+            "{e}"
+        );
         let e = check_object_set(&a, &labels(&["box"]), "the test split")
             .unwrap_err()
             .to_string();

@@ -1,0 +1,396 @@
+//! The hand sweep (paper 002) on the builtin `hand-6` data set with small
+//! trial counts: determinism across thread counts, exactness of the shared
+//! threshold episode, the closed-form stop rule, resume, and clear errors for
+//! bad input.
+
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use abp_core::{ClassSpace, Identity};
+use abp_experiment::config::DatasetSource;
+use abp_experiment::hand::{
+    EpisodeLimits, HandDecision, HandEnvironment, HandModel, HandPolicy, HandSweepConfig, LiveHand,
+    LiveHandEnvironment, ObjectModel, ReplaySplit, hand_predictor, hand_setup, prepare_hand,
+    run_hand_episode, run_hand_sweep, run_live, run_simulated,
+};
+use abp_experiment::solid::SweepOptions;
+use abp_experiment::{Evidence, ExperimentError, Silent, SweepObserver};
+use abp_filter::Belief;
+use abp_policy::{ActionPolicy, ExplorationParams, RandomExploration};
+use abp_sim::HandSimParams;
+use rand::SeedableRng;
+
+fn small_config() -> HandSweepConfig {
+    let mut c = HandSweepConfig {
+        dataset: DatasetSource::Builtin("hand-6".into()),
+        theta: vec![0.0, 0.5, 0.8, 0.95, 0.999],
+        ..HandSweepConfig::default()
+    };
+    c.simulated.trials = 120;
+    c.live.repeats = 3;
+    c.live.theta = Some(vec![0.5, 0.999]);
+    c.info_gain.resimulated = 1;
+    c
+}
+
+fn options(out: &Path, root: &Path, threads: usize, resume: bool) -> SweepOptions {
+    SweepOptions {
+        out: out.to_path_buf(),
+        resume,
+        shard: None,
+        threads: Some(threads),
+        git_revision: None,
+        datasets_root: root.to_path_buf(),
+    }
+}
+
+#[derive(Default)]
+struct Count {
+    planned: AtomicUsize,
+    trials: AtomicUsize,
+    skipped: AtomicUsize,
+}
+
+impl SweepObserver for Count {
+    fn planned(&self, configs: usize, trials: usize) {
+        self.planned.store(configs * trials, Ordering::SeqCst);
+    }
+    fn skipped(&self, _: usize, _: &str) {
+        self.skipped.fetch_add(1, Ordering::SeqCst);
+    }
+    fn trial_done(&self) {
+        self.trials.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
+const OUTPUT_FILES: [&str; 10] = [
+    "manifest.ron",
+    "results.csv",
+    "confusion.csv",
+    "fig6.svg",
+    "fig7.svg",
+    "fig8.svg",
+    "fig9.svg",
+    "tradeoff.svg",
+    "report.html",
+    "parts/simulated-intrinsic-04.ron",
+];
+
+#[test]
+fn sweep_is_identical_for_any_thread_count_writes_every_output_and_resumes() {
+    let root = tempfile::tempdir().unwrap();
+    let config = small_config();
+    let (a, b) = (root.path().join("one"), root.path().join("two"));
+    let count = Count::default();
+    let one = run_hand_sweep(&config, &options(&a, root.path(), 1, false), &count).unwrap();
+    let two = run_hand_sweep(&config, &options(&b, root.path(), 2, false), &Silent).unwrap();
+    assert_eq!(one.results, two.results);
+    for f in OUTPUT_FILES {
+        assert!(a.join(f).exists(), "{f} missing");
+    }
+    for f in ["results.csv", "confusion.csv"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    // Random and info gain: one run over all thresholds; intrinsic: one per threshold.
+    let planned = 120 * (1 + 5 + 1) + 6 * 3 * (1 + 2 + 1);
+    assert_eq!(count.planned.load(Ordering::SeqCst), planned);
+    assert_eq!(count.trials.load(Ordering::SeqCst), planned);
+    assert_eq!(one.checks.len(), 6);
+    let csv = std::fs::read_to_string(a.join("results.csv")).unwrap();
+    assert!(
+        csv.starts_with("environment,policy,theta,trials,mean_contacts"),
+        "{csv}"
+    );
+    assert_eq!(csv.lines().count(), 1 + 3 * 5 + 3 * 2);
+    let report = std::fs::read_to_string(a.join("report.html")).unwrap();
+    assert!(report.contains("black triangle") && report.contains("fig9.svg"));
+    // Every stat holds every trial.
+    for b in one.results.simulated.iter().chain(&one.results.live) {
+        for s in &b.stats {
+            assert_eq!(s.contacts.n as usize, b.trials);
+            assert_eq!(s.confusion.iter().sum::<u64>() as usize, b.trials);
+        }
+    }
+
+    // Resume skips every part and gives the same results.
+    let count = Count::default();
+    let again = run_hand_sweep(&config, &options(&a, root.path(), 2, true), &count).unwrap();
+    assert_eq!(again.results, one.results);
+    assert_eq!(again.skipped, (1 + 5 + 1) + (1 + 2 + 1));
+    assert_eq!(count.trials.load(Ordering::SeqCst), 0);
+    // A different sweep in the same folder is refused; so is a rerun without --resume.
+    let mut other = config.clone();
+    other.seed = 9;
+    let e = run_hand_sweep(&other, &options(&a, root.path(), 2, true), &Silent).unwrap_err();
+    assert!(
+        matches!(e, ExperimentError::OutputHoldsOtherSweep { .. }),
+        "{e}"
+    );
+    let e = run_hand_sweep(&config, &options(&a, root.path(), 2, false), &Silent).unwrap_err();
+    assert!(e.to_string().contains("--resume"), "{e}");
+}
+
+#[test]
+fn one_episode_serves_every_threshold_exactly_when_the_policy_ignores_it() {
+    let root = tempfile::tempdir().unwrap();
+    let config = small_config();
+    let prepared = prepare_hand(&config, root.path()).unwrap();
+    let setup = hand_setup(&prepared, Some(hand_predictor(&prepared).unwrap()));
+    let theta = &prepared.config.theta;
+    let live = LiveHand::new(&prepared.config.live_simulator).unwrap();
+    for policy in [HandPolicy::Random, HandPolicy::InfoGain] {
+        let shared = run_simulated(&setup, &prepared.split, policy, theta, 150, &Silent).unwrap();
+        let shared_live = run_live(&setup, &live, policy, theta, 2, &Silent).unwrap();
+        for (j, &t) in theta.iter().enumerate() {
+            let alone = run_simulated(&setup, &prepared.split, policy, &[t], 150, &Silent).unwrap();
+            assert_eq!(alone.stats[0], shared.stats[j], "{policy:?} theta {t}");
+            let alone = run_live(&setup, &live, policy, &[t], 2, &Silent).unwrap();
+            assert_eq!(
+                alone.stats[0], shared_live.stats[j],
+                "{policy:?} live theta {t}"
+            );
+        }
+        // The test can fail: thresholds do change the outcome.
+        assert_ne!(shared.stats[0], shared.stats[theta.len() - 1]);
+    }
+    // Intrinsic motivation reads the threshold: each runs alone, and a block over
+    // several thresholds is the concatenation of single-threshold runs.
+    let both = run_simulated(
+        &setup,
+        &prepared.split,
+        HandPolicy::Intrinsic,
+        &[0.5, 0.95],
+        100,
+        &Silent,
+    )
+    .unwrap();
+    let high = run_simulated(
+        &setup,
+        &prepared.split,
+        HandPolicy::Intrinsic,
+        &[0.95],
+        100,
+        &Silent,
+    )
+    .unwrap();
+    assert_eq!(both.stats[1], high.stats[0]);
+}
+
+/// Always returns the same likelihood row: object 0 twice as likely as the others.
+struct Biased {
+    row: Vec<f64>,
+}
+
+impl HandEnvironment for Biased {
+    fn n_actions(&self) -> usize {
+        4
+    }
+    fn grasp(&mut self, _action: usize) -> abp_experiment::Result<Evidence<'_>> {
+        Ok(Evidence::Likelihood(&self.row))
+    }
+}
+
+#[test]
+fn the_stop_rule_matches_the_closed_form() {
+    // P(object 0) after k grasps = 2^k / (2^k + 5): 0.29, 0.44, 0.62, 0.76, 0.86, 0.93.
+    let space = ClassSpace::identity_only(
+        Identity::labelled("object", ["a", "b", "c", "d", "e", "f"]).unwrap(),
+    )
+    .unwrap();
+    let mut env = Biased {
+        row: vec![2.0, 1.0, 1.0, 1.0, 1.0, 1.0],
+    };
+    let mut policy = RandomExploration::new(4, &ExplorationParams::new([3, 1])).unwrap();
+    let mut belief = Belief::uniform(&space);
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+    let theta = [0.5, 0.9, 0.99];
+    let mut d = [HandDecision::default(); 3];
+    let limits = EpisodeLimits {
+        min_contacts: 1,
+        max_contacts: 8,
+    };
+    run_hand_episode(
+        &mut env,
+        &mut policy,
+        &mut belief,
+        &theta,
+        limits,
+        &mut rng,
+        &mut d,
+    )
+    .unwrap();
+    let at = |contacts, capped| HandDecision {
+        contacts,
+        object: 0,
+        capped,
+    };
+    assert_eq!(d, [at(3, false), at(6, false), at(8, true)]);
+    // The stop rule first applies after the initial exploration.
+    let limits = EpisodeLimits {
+        min_contacts: 4,
+        max_contacts: 8,
+    };
+    run_hand_episode(
+        &mut env,
+        &mut policy,
+        &mut belief,
+        &theta,
+        limits,
+        &mut rng,
+        &mut d,
+    )
+    .unwrap();
+    assert_eq!(d, [at(4, false), at(6, false), at(8, true)]);
+    // A policy over another number of actions is refused.
+    let mut wrong = RandomExploration::new(5, &ExplorationParams::default()).unwrap();
+    let e = run_hand_episode(
+        &mut env,
+        &mut wrong as &mut dyn ActionPolicy,
+        &mut belief,
+        &theta,
+        limits,
+        &mut rng,
+        &mut d,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("random"), "{e}");
+}
+
+fn resolve_err(config: &HandSweepConfig) -> String {
+    let root = tempfile::tempdir().unwrap();
+    match prepare_hand(config, root.path()) {
+        Ok(_) => panic!("config accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_initial_explorations_are_rejected_naming_what_is_wrong() {
+    let mut c = small_config();
+    c.initial_deg = (0..31).map(|k| f64::from(k) * 12.0).collect();
+    let e = resolve_err(&c);
+    assert!(
+        e.contains("initial_deg") && e.contains("31 orientations") && e.contains("only 30"),
+        "{e}"
+    );
+    c.initial_deg = vec![0.0, 400.0];
+    let e = resolve_err(&c);
+    assert!(
+        e.contains("cannot reach orientation 400 deg") && e.contains("[0, 360]"),
+        "{e}"
+    );
+    c.initial_deg = vec![-12.0];
+    let e = resolve_err(&c);
+    assert!(e.contains("cannot reach orientation -12 deg"), "{e}");
+    c.initial_deg = vec![5.0];
+    let e = resolve_err(&c);
+    assert!(
+        e.contains("5 deg is not one of the data set's orientations"),
+        "{e}"
+    );
+    c.initial_deg = vec![24.0, 24.0];
+    let e = resolve_err(&c);
+    assert!(e.contains("twice"), "{e}");
+    // A live hand whose wrist stops at 180 degrees cannot reach 240 degrees.
+    let mut c = small_config();
+    c.live.simulator = Some(HandSimParams {
+        wrist_max_deg: 180.0,
+        ..HandSimParams::default()
+    });
+    let e = resolve_err(&c);
+    assert!(e.contains("cannot reach orientation 192 deg"), "{e}");
+    // Other values name their field.
+    let mut c = small_config();
+    c.max_contacts = 2;
+    assert!(resolve_err(&c).contains("max_contacts"));
+    let mut c = small_config();
+    c.theta = vec![0.5, 1.5];
+    assert!(resolve_err(&c).contains("`theta`"));
+    let mut c = small_config();
+    c.policies = vec![HandPolicy::Random, HandPolicy::Random];
+    assert!(resolve_err(&c).contains("twice"));
+    let mut c = small_config();
+    c.info_gain.training_rows = false;
+    c.info_gain.resimulated = 0;
+    assert!(resolve_err(&c).contains("info_gain"));
+}
+
+#[test]
+fn a_model_and_test_data_with_different_objects_are_rejected() {
+    // The live hand holds a green ball where the model has the yellow one.
+    let mut c = small_config();
+    let mut sim = HandSimParams::default();
+    sim.objects[3].label = "green ball".into();
+    c.live.simulator = Some(sim.clone());
+    let e = resolve_err(&c);
+    assert!(
+        e.contains("different object set")
+            && e.contains("\"yellow ball\"")
+            && e.contains("\"green ball\""),
+        "{e}"
+    );
+    // The same at the environment seam, and for a replayed test split.
+    let root = tempfile::tempdir().unwrap();
+    let prepared = prepare_hand(&small_config(), root.path()).unwrap();
+    let model = &prepared.model;
+    let labels: Vec<String> = sim.objects.iter().map(|o| o.label.clone()).collect();
+    let hand = abp_sim::HandSim::new(&sim, 1).unwrap();
+    let e = LiveHandEnvironment::new(hand, model, &labels)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("object 4") && e.contains("green ball"), "{e}");
+    let space = &prepared.dataset.space;
+    let mut identity = space.identity().clone();
+    identity.labels.pop();
+    let fewer = ClassSpace::new(space.location().axes().to_vec(), identity).unwrap();
+    let e = ReplaySplit::new(
+        model,
+        &fewer,
+        std::sync::Arc::new(prepared.dataset.test.clone()),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("\"white box\"") && e.contains("test data"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_per_object_model_scores_every_orientation_alike() {
+    let root = tempfile::tempdir().unwrap();
+    let prepared = prepare_hand(&small_config(), root.path()).unwrap();
+    let space = &prepared.dataset.space;
+    let params = abp_model::HistogramParams::default();
+    let pooled = HandModel::train(
+        space,
+        &prepared.dataset.train,
+        &params,
+        ObjectModel::PerObject,
+    )
+    .unwrap();
+    assert_eq!(pooled.scratch_len(), 6);
+    let joint = HandModel::train(
+        space,
+        &prepared.dataset.train,
+        &params,
+        ObjectModel::PerOrientation,
+    )
+    .unwrap();
+    assert_eq!(joint.scratch_len(), 180);
+    // The pooled model ignores the orientation index; the joint one does not.
+    let c = prepared.dataset.test.contact(0);
+    let (mut s, mut a, mut b) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 6]);
+    pooled.object_log_lik_into(c, 0, &mut s, &mut a).unwrap();
+    pooled.object_log_lik_into(c, 7, &mut s, &mut b).unwrap();
+    let mut s = vec![0.0; 180];
+    assert_eq!(a, b);
+    joint.object_log_lik_into(c, 0, &mut s, &mut a).unwrap();
+    joint.object_log_lik_into(c, 7, &mut s, &mut b).unwrap();
+    assert_ne!(a, b);
+    assert!(joint.object_log_lik_into(c, 30, &mut s, &mut a).is_err());
+}
