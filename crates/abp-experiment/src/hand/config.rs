@@ -105,7 +105,7 @@ impl Default for SimulatedConfig {
 ///
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
-/// | `repeats` | `100` | explorations of every object per policy and threshold | `>= 1` |
+/// | `repeats` | `1000` | explorations of every object per policy and threshold | `>= 1` |
 /// | `theta` | `None` = the sweep's `theta` | thresholds of the live runs | each in `[0, 1]` |
 /// | `simulator` | `None` = the dataset recipe's `HandSim` parameters (`HandSimParams::default()` for a dataset folder) | the live hand | objects must be the dataset's, every orientation reachable |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -122,7 +122,7 @@ pub struct LiveConfig {
 impl Default for LiveConfig {
     fn default() -> Self {
         Self {
-            repeats: 100,
+            repeats: 1000,
             theta: None,
             simulator: None,
         }
