@@ -144,6 +144,19 @@ pub fn finalize(
         secs(t.simulated_s),
         secs(t.live_s)
     ));
+    if config.policies.contains(&HandPolicy::Intrinsic)
+        && config.unvisited == abp_policy::Unvisited::Novel
+        && config.max_contacts as usize <= manifest.space.n_loc()
+    {
+        report.paragraph(&format!(
+            "Reading of intrinsic motivation: unvisited orientations are Novel (interest +inf) and a trial \
+             ends within {} grasps, at most the {} orientations, so Eq. (9) never compares remembered \
+             interests: intrinsic motivation visits unvisited orientations in random order (random \
+             exploration without repeats). See docs/experiments.md for the other readings.",
+            config.max_contacts,
+            manifest.space.n_loc()
+        ));
+    }
     report.heading("Summary at thresholds 0, 0.5, 0.95 and 0.999");
     let (header, rows) = tables::summary(results, &[0.0, 0.5, 0.95, 0.999]);
     report.table(&header, &rows);
