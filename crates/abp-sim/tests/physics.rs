@@ -76,18 +76,17 @@ fn taps_rise_fast_decay_and_undershoot_with_some_negative_taxels() {
     let total: Vec<f64> = (0..samples)
         .map(|j| (0..channels).map(|k| r.at(j, k)).sum())
         .collect();
-    let peak = argmax(&total);
-    // Peak within ~0.1-0.25 s of a 1 s window at 50 Hz.
-    assert!((4..=13).contains(&peak), "peak sample {peak}");
-    // Decays fast (0.1 s after the peak it has lost most of its height), then
-    // undershoots slightly (high-pass) for the rest of the window.
-    assert!(total[peak + 5] < 0.3 * total[peak], "{total:?}");
-    assert!(total[25].abs() < 0.2 * total[peak]);
-    assert!(
-        total[30] < 0.0 && total[30] > -0.3 * total[peak],
-        "{}",
-        total[30]
-    );
+    let peak = total.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    // Rises to 80 % of its maximum within 0.2 s of a 1 s window at 50 Hz.
+    let rise = total.iter().position(|&v| v >= 0.8 * peak).unwrap();
+    assert!(rise <= 10, "rise at sample {rise}: {total:?}");
+    // Decays within 0.15 s of the release, then undershoots slightly (high-pass).
+    let p = sim.params();
+    let release = p.bottom_time_s + p.hold_s + p.depth_at_y0_mm / p.tap_speed_mm_s;
+    let j = ((release + 0.15) * p.sample_rate_hz).ceil() as usize;
+    assert!(total[j].abs() < 0.3 * peak, "{total:?}");
+    let last = total[samples - 1];
+    assert!(last < 0.0 && last > -0.35 * peak, "{last} vs {peak}");
     // Outward deformation: with a small rod, taxels beside the contact read below rest.
     let m = sim.model();
     let mut levels = vec![0.0; m.levels() * m.taxels()];
@@ -110,7 +109,7 @@ fn glancing_and_shallow_contacts_are_weak() {
             "rod {rod}: base {base} vs centre {centre}"
         );
         assert!(
-            shallow < 0.5 * centre,
+            shallow < 0.75 * centre,
             "rod {rod}: shallow {shallow} vs {centre}"
         );
     }

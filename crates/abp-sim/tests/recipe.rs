@@ -12,6 +12,12 @@ fn field_of(r: Result<Recipe, SimError>) -> String {
     }
 }
 
+/// `text` with `from` replaced by `to`; `from` must occur (so a stale pattern fails the test).
+fn edit(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "pattern {from:?} not in the recipe");
+    text.replace(from, to)
+}
+
 fn syntax_message(r: Result<Recipe, SimError>) -> String {
     match r {
         Err(SimError::RecipeSyntax { message, .. }) => message,
@@ -56,7 +62,8 @@ fn builtins_parse_and_match_the_defaults() {
 #[test]
 fn bad_recipes_name_the_field() {
     let text = include_str!("../../../datasets/solid-2d.ron");
-    let neg = text.replace(
+    let neg = edit(
+        &text,
         "rod_diameters_mm: [4.0, 6.0, 8.0,",
         "rod_diameters_mm: [4.0, 6.0, -8.0,",
     );
@@ -73,42 +80,43 @@ fn bad_recipes_name_the_field() {
         "simulator.taxels"
     );
 
-    let step = text.replace("tap_step_mm: 0.1,", "tap_step_mm: 0.3,");
+    let step = edit(&text, "tap_step_mm: 0.1,", "tap_step_mm: 0.3,");
     assert_eq!(
         field_of(Recipe::from_ron(&step, "t")),
         "protocol.axes[0].tap_step_mm"
     );
 
-    let class = text.replace("class_mm: 1.0", "class_mm: 3.0");
+    let class = edit(&text, "class_mm: 1.0", "class_mm: 3.0");
     assert_eq!(
         field_of(Recipe::from_ron(&class, "t")),
         "protocol.axes[0].class_mm"
     );
 
-    let unknown = text.replace(
-        "noise_counts: 1.0,",
-        "noise_counts: 1.0, noise_colour: 2.0,",
-    );
+    let unknown = edit(&text, "adc_bits: 8,", "adc_bits: 8, noise_colour: 2.0,");
     let msg = syntax_message(Recipe::from_ron(&unknown, "t"));
     assert!(msg.contains("noise_colour"), "{msg}");
 
-    let top = text.replace("seed: 2013,", "seed: 2013, colour: 1,");
+    let top = edit(&text, "seed: 2013,", "seed: 2013, colour: 1,");
     let msg = syntax_message(Recipe::from_ron(&top, "t"));
     assert!(msg.contains("colour"), "{msg}");
 
-    let wide = text.replace("range_mm: 20.0, tap_step_mm", "range_mm: 30.0, tap_step_mm");
+    let wide = edit(
+        &text,
+        "range_mm: 20.0, tap_step_mm",
+        "range_mm: 30.0, tap_step_mm",
+    );
     assert_eq!(
         field_of(Recipe::from_ron(&wide, "t")),
         "protocol.axes[0].range_mm"
     );
 
     let hand = include_str!("../../../datasets/hand-6.ron");
-    let one_rep = hand.replace("repetitions: 5", "repetitions: 1");
+    let one_rep = edit(&hand, "repetitions: 5", "repetitions: 1");
     assert_eq!(
         field_of(Recipe::from_ron(&one_rep, "t")),
         "protocol.repetitions"
     );
-    let bad_box = hand.replace("width_mm: 60.0", "width_mm: 0.0");
+    let bad_box = edit(&hand, "width_mm: 60.0", "width_mm: 0.0");
     assert_eq!(
         field_of(Recipe::from_ron(&bad_box, "t")),
         "simulator.objects[4].shape.width_mm"

@@ -37,7 +37,7 @@ pub enum Protocol {
 /// |---|---|---|
 /// | `name` | string | dataset name (manifest `name`) |
 /// | `description` | `Option<String>` | free text for the manifest |
-/// | `seed` | integer | run seed: sensor gains, noise streams, drifts |
+/// | `seed` | integer | run seed: sensor gains, rod mounting offsets, noise streams |
 /// | `simulator` | [`Simulator`] | `Tapper((..))` or `Hand((..))` |
 /// | `protocol` | [`Protocol`] | `Sweep((..))` with `Tapper`, `Hand((..))` with `Hand` |
 ///

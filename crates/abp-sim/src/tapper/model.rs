@@ -95,8 +95,8 @@ impl TapperModel {
             })
             .collect();
         let columns = col_v.len();
-        // b never exceeds the deepest indentation: D0 plus the jitter and drift tails.
-        let b_max = p.depth_at_y0_mm + 1.0 + 8.0 * (p.depth_jitter_mm + p.session_drift_mm);
+        // b never exceeds the deepest indentation: D0 plus the jitter and mounting tails.
+        let b_max = p.depth_at_y0_mm + 1.0 + 8.0 * (p.depth_jitter_mm + p.mount_jitter_mm);
         let table_step = b_max / (TABLE_SIZE - 1) as f64;
         let half_w = 0.5 * p.fingertip_width_mm;
         let nv = (2.0 * half_w / h).ceil() as usize + 1;
@@ -455,14 +455,17 @@ mod tests {
         let mut scratch = vec![0.0; 3 * k_n];
         m.taxel_courses(4.0, 0.0, &levels, &mut course, &mut scratch);
         let c: Vec<f64> = (0..50).map(|j| course[j * k_n + centre]).collect();
-        let (jmax, &pmax) = c
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))
-            .unwrap();
-        assert!((4..=12).contains(&jmax), "peak at sample {jmax}");
+        let pmax = c.iter().copied().fold(0.0, f64::max);
         let full = levels[(m.levels() - 1) * k_n + centre];
-        assert!(pmax > 0.5 * full && pmax <= full, "{pmax} vs {full}");
+        // Rises to 80 % of its maximum within 0.2 s, holds near the full static value.
+        let rise = c.iter().position(|&v| v >= 0.8 * pmax).unwrap();
+        assert!(rise <= 10, "rise at sample {rise}");
+        assert!(pmax > 0.9 * full && pmax <= full, "{pmax} vs {full}");
+        // Decays within 0.2 s of the release.
+        let p = m.params();
+        let release = p.bottom_time_s + p.hold_s + 4.0 / p.tap_speed_mm_s;
+        let after = ((release + 0.2) * p.sample_rate_hz).ceil() as usize;
+        assert!(c[after] < 0.01 * full, "{}", c[after]);
         assert!(c[0] < 0.01 * full && c[49] < 1e-3 * full);
         // The closed-form skip agrees with stepping: a course sampled with a phase
         // equal to whole fine steps matches the same course shifted.

@@ -54,34 +54,34 @@ pub fn default_taxels() -> Vec<TaxelSpec> {
 /// | `rod_diameters_mm` | 4, 6, 8, 10, 12 | the objects | each > 0 |
 /// | `fingertip_length_mm` | 14.5 | sensing pad length (parabolic part of the profile) | > 0 |
 /// | `fingertip_width_mm` | 13 | pad width (contact integration across `v`) | > 0 |
-/// | `length_radius_mm` | 40 | radius of curvature along the pad, `rho_L` | > 0 |
+/// | `length_radius_mm` | 30 | radius of curvature along the pad, `rho_L` | > 0 |
 /// | `edge_radius_mm` | 8 | extra curvature beyond the pad (base, tip), `rho_E` | > 0 |
 /// | `width_radius_mm` | 6.5 | radius of curvature across the pad, `rho_W` | > 0 |
 /// | `taxels` | [`default_taxels`] | taxel centres `(u, v)` | >= 1 |
 /// | `rf_sigma_mm` | 2.0 | receptive-field centre width `sigma_c` (~8 mm field) | > 0 |
 /// | `surround_sigma_mm` | 4.0 | outward-deformation surround width `sigma_s` | > `rf_sigma_mm` |
 /// | `surround_weight` | 0.1 | surround weight `eta` (negative readings) | `[0, (sigma_c/sigma_s)^2)` |
-/// | `depth_at_y0_mm` | 5.5 | indentation at the closest point at `y = 0`, `D0` | > 0 |
+/// | `depth_at_y0_mm` | 6 | indentation at the closest point at `y = 0`, `D0` | > 0 |
 /// | `saturation_depth_mm` | 2.0 | foam saturation depth `d_s` | > 0 |
 /// | `grid_step_mm` | 0.05 | contact integration grid step (along `u`) | `(0, 1]` |
 /// | `samples` | 50 | samples per tap | >= 1 |
 /// | `sample_rate_hz` | 50 | sampling rate | > 0 |
 /// | `tap_speed_mm_s` | 50 | fingertip speed during the tap, `v_tap` | > 0 |
 /// | `bottom_time_s` | 0.15 | time of the bottom of the stroke in the window, `t_b` | >= 0 |
-/// | `hold_s` | 0.02 | dwell at the bottom | >= 0 |
+/// | `hold_s` | 0.3 | dwell at the bottom | >= 0 |
 /// | `depth_levels` | 16 | indentation levels the taxel time courses interpolate | 2..=256 |
 /// | `sensor_time_constant_s` | 0.03 | each of two low-pass stages, `tau_s` | > 0 |
-/// | `highpass_time_constant_s` | 1.0 | read-out high-pass, `tau_hp` | > 0 |
+/// | `highpass_time_constant_s` | 1.5 | read-out high-pass, `tau_hp` | > 0 |
 /// | `adc_bits` | 8 | quantisation | 1..=16 |
 /// | `baseline_counts` | 40 | mean resting reading | `[0, full scale)` |
 /// | `peak_counts` | 150 | strongest taxel, 12 mm rod, centred, `y = 0` | > 0, fits the ADC |
 /// | `taxel_gain_spread` | 0.1 | s.d. of fixed per-taxel gains (log-normal) | `[0, 1)` |
-/// | `noise_counts` | 1.0 | additive sensor noise s.d. per sample | >= 0 |
-/// | `tap_gain_jitter` | 0.03 | s.d. of a per-tap gain factor | `[0, 0.5)` |
+/// | `noise_counts` | 0.6 | additive sensor noise s.d. per sample | >= 0 |
+/// | `tap_gain_jitter` | 0.06 | s.d. of a per-tap gain factor | `[0, 0.5)` |
 /// | `position_jitter_mm` | 0.03 | s.d. of the actual `x` per tap | >= 0 |
 /// | `depth_jitter_mm` | 0.02 | s.d. of the actual `y` per tap | >= 0 |
-/// | `onset_jitter_s` | 0.02 | sampling phase, uniform in `[0, onset_jitter)` | >= 0 |
-/// | `session_drift_mm` | 0.05 | s.d. of a per-session offset of `x` and `y` | >= 0 |
+/// | `onset_jitter_s` | 0.005 | sampling phase, uniform in `[0, onset_jitter)` | >= 0 |
+/// | `mount_jitter_mm` | 0.2 | s.d. of each rod's horizontal mounting offset, per session | >= 0 |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TapperSimParams {
@@ -153,8 +153,8 @@ pub struct TapperSimParams {
     pub depth_jitter_mm: f64,
     /// Width of the uniform sampling-phase jitter.
     pub onset_jitter_s: f64,
-    /// Per-session systematic offset of `x` and `y`.
-    pub session_drift_mm: f64,
+    /// Spread of each rod's horizontal mounting offset per session (rods are remounted for each collection).
+    pub mount_jitter_mm: f64,
 }
 
 impl Default for TapperSimParams {
@@ -167,34 +167,34 @@ impl Default for TapperSimParams {
             rod_diameters_mm: vec![4.0, 6.0, 8.0, 10.0, 12.0],
             fingertip_length_mm: 14.5,
             fingertip_width_mm: 13.0,
-            length_radius_mm: 40.0,
+            length_radius_mm: 30.0,
             edge_radius_mm: 8.0,
             width_radius_mm: 6.5,
             taxels: default_taxels(),
             rf_sigma_mm: 2.0,
             surround_sigma_mm: 4.0,
             surround_weight: 0.1,
-            depth_at_y0_mm: 5.5,
+            depth_at_y0_mm: 6.0,
             saturation_depth_mm: 2.0,
             grid_step_mm: 0.05,
             samples: 50,
             sample_rate_hz: 50.0,
             tap_speed_mm_s: 50.0,
             bottom_time_s: 0.15,
-            hold_s: 0.02,
+            hold_s: 0.3,
             depth_levels: 16,
             sensor_time_constant_s: 0.03,
-            highpass_time_constant_s: 1.0,
+            highpass_time_constant_s: 1.5,
             adc_bits: 8,
             baseline_counts: 40.0,
             peak_counts: 150.0,
             taxel_gain_spread: 0.1,
-            noise_counts: 1.0,
-            tap_gain_jitter: 0.03,
+            noise_counts: 0.6,
+            tap_gain_jitter: 0.06,
             position_jitter_mm: 0.03,
             depth_jitter_mm: 0.02,
-            onset_jitter_s: 0.02,
-            session_drift_mm: 0.05,
+            onset_jitter_s: 0.005,
+            mount_jitter_mm: 0.2,
         }
     }
 }
@@ -368,7 +368,7 @@ impl TapperSimParams {
         non_negative("position_jitter_mm", self.position_jitter_mm)?;
         non_negative("depth_jitter_mm", self.depth_jitter_mm)?;
         non_negative("onset_jitter_s", self.onset_jitter_s)?;
-        non_negative("session_drift_mm", self.session_drift_mm)?;
+        non_negative("mount_jitter_mm", self.mount_jitter_mm)?;
         Ok(())
     }
 }
@@ -424,7 +424,7 @@ mod tests {
         };
         assert_eq!(field_of(&p), "peak_counts");
         let p = TapperSimParams {
-            y_range_mm: Some(6.0),
+            y_range_mm: Some(7.0),
             ..Default::default()
         };
         assert_eq!(field_of(&p), "y_range_mm");

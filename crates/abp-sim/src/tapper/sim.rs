@@ -12,8 +12,8 @@ use rand_pcg::Pcg64Mcg;
 use super::{TapperModel, TapperSimParams};
 use crate::Result;
 
-/// Seed-stream key of the per-session systematic drift.
-const DRIFT_KEY: u64 = 0xD81F_7000;
+/// Seed-stream key of each rod's mounting offset in a session.
+const MOUNT_KEY: u64 = 0xD81F_7000;
 /// Seed-stream key of the per-tap noise.
 const NOISE_KEY: u64 = 0x7A90_0000;
 
@@ -24,8 +24,11 @@ const NOISE_KEY: u64 = 0x7A90_0000;
 /// [`set_object`](Self::set_object) starts the stream
 /// `stream_rng(seed, [NOISE, session, object, visit])`, `visit` counting the
 /// installs of that object), so sessions and rods can run in any order or in parallel.
-/// A session models one data collection: a fresh systematic offset of `x`
-/// and `y` (s.d. `session_drift_mm`) as when the rig is set up again.
+/// A session models one data collection: every rod is mounted afresh, with an
+/// unknown horizontal offset (s.d. `mount_jitter_mm`) fixed for that (session,
+/// rod) and drawn from `stream_rng(seed, [MOUNT, session, rod])`; the vertical
+/// alignment is set by the rod mounts (paper 000: centres offset so that the
+/// closest points align).
 #[derive(Debug, Clone)]
 pub struct TapperSim {
     model: Arc<TapperModel>,
@@ -33,7 +36,8 @@ pub struct TapperSim {
     position: Position,
     seed: u64,
     session: u64,
-    drift: [f64; 2],
+    /// Mounting offset `(x, y)` of the installed rod, mm.
+    mount: [f64; 2],
     object: usize,
     visits: Vec<u64>,
     rng: Pcg64Mcg,
@@ -81,7 +85,7 @@ impl TapperSim {
             position,
             seed,
             session,
-            drift: [0.0; 2],
+            mount: [0.0; 2],
             object: 0,
             visits: vec![0; n_rods],
             rng: Pcg64Mcg::seed_from_u64(0),
@@ -103,15 +107,9 @@ impl TapperSim {
         self.model.params()
     }
 
-    /// Starts session `session`: a new systematic drift; rod 0 installed afresh.
+    /// Starts session `session` (every rod is mounted afresh); rod 0 installed.
     pub fn set_session(&mut self, session: u64) {
         self.session = session;
-        let mut r = stream_rng(self.seed, &[DRIFT_KEY, session]);
-        let s = self.model.params().session_drift_mm;
-        self.drift = [
-            s * r.sample::<f64, _>(StandardNormal),
-            s * r.sample::<f64, _>(StandardNormal),
-        ];
         self.visits.fill(0);
         self.install(0);
     }
@@ -121,9 +119,9 @@ impl TapperSim {
         self.session
     }
 
-    /// The systematic `(x, y)` offset of this session, mm.
-    pub fn drift_mm(&self) -> [f64; 2] {
-        self.drift
+    /// The mounting offset `(x, y)` of the installed rod in this session, mm (`y` is 0).
+    pub fn mount_offset_mm(&self) -> [f64; 2] {
+        self.mount
     }
 
     /// Number of rods.
@@ -150,6 +148,10 @@ impl TapperSim {
 
     fn install(&mut self, object: usize) {
         self.object = object;
+        // The rod's mounting offset: fixed for (session, rod), whatever the install order.
+        let mut r = stream_rng(self.seed, &[MOUNT_KEY, self.session, object as u64]);
+        let s = self.model.params().mount_jitter_mm;
+        self.mount = [s * r.sample::<f64, _>(StandardNormal), 0.0];
         let visit = self.visits[object];
         self.visits[object] += 1;
         self.rng = stream_rng(self.seed, &[NOISE_KEY, self.session, object as u64, visit]);
@@ -161,7 +163,7 @@ impl TapperSim {
     }
 
     /// Noise-free peak reading per taxel (counts above baseline) at robot position
-    /// `(x, y)` (`y` ignored by a 1-D tapper) for rod `object`, without drift.
+    /// `(x, y)` (`y` ignored by a 1-D tapper) for rod `object`, without mounting offset.
     pub fn peak_counts(&self, x_mm: f64, y_mm: f64, object: usize) -> abp_hw::Result<Vec<f64>> {
         let p = self.model.params();
         let d = *p
@@ -214,15 +216,15 @@ impl CartesianTapper for TapperSim {
         let p = model.params();
         let k_n = model.taxels();
         let samples = p.samples;
-        // Actual contact this tap: robot position + session drift + per-tap jitter (S2).
-        let x = self.position.as_mm()[0] + self.drift[0] + p.position_jitter_mm * self.normal();
+        // Actual contact this tap: robot position + mounting offset + per-tap jitter (S2).
+        let x = self.position.as_mm()[0] + self.mount[0] + p.position_jitter_mm * self.normal();
         let y_cmd = self
             .position
             .as_mm()
             .get(1)
             .copied()
             .unwrap_or(p.y_fixed_mm);
-        let y = y_cmd + self.drift[1] + p.depth_jitter_mm * self.normal();
+        let y = y_cmd + self.mount[1] + p.depth_jitter_mm * self.normal();
         let depth = model.depth_at(y);
         let radius = p.rod_diameters_mm[self.object] / 2.0;
         model.pressure_levels(x - p.centre_x_mm, depth, radius, &mut self.levels);
