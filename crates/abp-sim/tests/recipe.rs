@@ -63,7 +63,7 @@ fn builtins_parse_and_match_the_defaults() {
 fn bad_recipes_name_the_field() {
     let text = include_str!("../../../datasets/solid-2d.ron");
     let neg = edit(
-        &text,
+        text,
         "rod_diameters_mm: [4.0, 6.0, 8.0,",
         "rod_diameters_mm: [4.0, 6.0, -8.0,",
     );
@@ -80,28 +80,28 @@ fn bad_recipes_name_the_field() {
         "simulator.taxels"
     );
 
-    let step = edit(&text, "tap_step_mm: 0.1,", "tap_step_mm: 0.3,");
+    let step = edit(text, "tap_step_mm: 0.1,", "tap_step_mm: 0.3,");
     assert_eq!(
         field_of(Recipe::from_ron(&step, "t")),
         "protocol.axes[0].tap_step_mm"
     );
 
-    let class = edit(&text, "class_mm: 1.0", "class_mm: 3.0");
+    let class = edit(text, "class_mm: 1.0", "class_mm: 3.0");
     assert_eq!(
         field_of(Recipe::from_ron(&class, "t")),
         "protocol.axes[0].class_mm"
     );
 
-    let unknown = edit(&text, "adc_bits: 8,", "adc_bits: 8, noise_colour: 2.0,");
+    let unknown = edit(text, "adc_bits: 8,", "adc_bits: 8, noise_colour: 2.0,");
     let msg = syntax_message(Recipe::from_ron(&unknown, "t"));
     assert!(msg.contains("noise_colour"), "{msg}");
 
-    let top = edit(&text, "seed: 2013,", "seed: 2013, colour: 1,");
+    let top = edit(text, "seed: 2013,", "seed: 2013, colour: 1,");
     let msg = syntax_message(Recipe::from_ron(&top, "t"));
     assert!(msg.contains("colour"), "{msg}");
 
     let wide = edit(
-        &text,
+        text,
         "range_mm: 20.0, tap_step_mm",
         "range_mm: 30.0, tap_step_mm",
     );
@@ -111,12 +111,12 @@ fn bad_recipes_name_the_field() {
     );
 
     let hand = include_str!("../../../datasets/hand-6.ron");
-    let one_rep = edit(&hand, "repetitions: 5", "repetitions: 1");
+    let one_rep = edit(hand, "repetitions: 5", "repetitions: 1");
     assert_eq!(
         field_of(Recipe::from_ron(&one_rep, "t")),
         "protocol.repetitions"
     );
-    let bad_box = edit(&hand, "width_mm: 60.0", "width_mm: 0.0");
+    let bad_box = edit(hand, "width_mm: 60.0", "width_mm: 0.0");
     assert_eq!(
         field_of(Recipe::from_ron(&bad_box, "t")),
         "simulator.objects[4].shape.width_mm"
