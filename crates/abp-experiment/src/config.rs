@@ -41,7 +41,7 @@ pub fn paper_thresholds() -> Vec<f64> {
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
 /// | `dataset` | `Builtin("solid-2d")` | data to replay | builtin name or `Dir("path")` |
-/// | `model` | `()` (100 bins, eps 1e-3, per-channel) | histogram model, Eqs. (1)-(2) | see `abp-model` |
+/// | `model` | `()` (100 bins, eps 1e-10, per-channel) | histogram model, Eqs. (1)-(2) | see `abp-model` |
 /// | `theta_id` | `[0, 0.1, ..., 0.9, 0.95, 0.99]` | identity thresholds, Eq. (7) | each in `[0, 1]` |
 /// | `theta_loc` | same list plus `1` (passive) | location thresholds, Eq. (8), noise-free fixation | each in `[0, 1]` |
 /// | `sigma` | `[1, 2, 3, 4]` | fixation noise (class units), fully active (`theta_loc = 0`) | each `>= 0` |

@@ -10,10 +10,14 @@ pub const DEFAULT_BINS: usize = 100;
 /// Default regulariser added to every bin count, `h(b, k) + epsilon` (paper 000, Sec. III:
 /// "a small constant (epsilon << 1)").
 ///
-/// `1e-3` keeps an empty bin at about `1e-3 / h_total` of the class mass: with the 500
+/// `1e-10` keeps an empty bin at about `1e-10 / h_total` of the class mass: with the 500
 /// training samples per class and channel of the SOLID data set (10 taps x 50 samples),
-/// an empty bin costs `log(2e-6) ~ -13` against `log(1/500) ~ -6.2` for a bin seen once.
-pub const DEFAULT_EPSILON: f64 = 1e-3;
+/// an empty bin costs `log(2e-13) ~ -29` against `log(1/500) ~ -6.2` for a bin seen once.
+/// Eq. (2) averages over `N_samples x N_channels` values, so this penalty sets how fast a
+/// belief sharpens; on the simulated SOLID data `1e-10` gives the paper's active decision
+/// times (about 2 contacts at `theta_id = 0.5`, 7 at 0.9), `1e-3` about half that speed
+/// (figures in `docs/simulators.md`).
+pub const DEFAULT_EPSILON: f64 = 1e-10;
 
 /// How the bin edges of each channel are chosen from the training split.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -30,7 +34,7 @@ pub enum BinRange {
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
 /// | `bins` | `100` | equal-width bins per channel, `N_bins` | `>= 2` |
-/// | `epsilon` | `1e-3` | regulariser added to every bin count, `h(b, k) + epsilon` | finite, `> 0` (paper: `<< 1`) |
+/// | `epsilon` | `1e-10` | regulariser added to every bin count, `h(b, k) + epsilon` | finite, `> 0` (paper: `<< 1`) |
 /// | `range` | `PerChannel` | bin edges: each channel's own training `[min, max]`, or one `Global` range | `PerChannel`, `Global` |
 ///
 /// In RON every field may be omitted (its default is used); unknown fields are errors:
@@ -109,7 +113,7 @@ mod tests {
     fn defaults_are_valid() {
         let p = HistogramParams::default().check().unwrap();
         assert_eq!(p.bins(), 100);
-        assert_eq!(p.epsilon(), 1e-3);
+        assert_eq!(p.epsilon(), 1e-10);
         assert_eq!(p.range(), BinRange::PerChannel);
         assert_eq!(p, ValidHistogramParams::default());
     }

@@ -90,7 +90,7 @@ impl FromStr for TapSummary {
 /// |------|---------|---------|-------|
 /// | `identity` | `0` | identity class (index into the manifest's labels) of the Fig. 3-like sweep | `< N_id` |
 /// | `summary` | `Peak` | per-tap value of each channel in the sweep figures | `Peak`, `Mean` |
-/// | `model` | `HistogramParams::default()` (100 bins, `epsilon = 1e-3`, per-channel range) | measurement model trained for the single-contact accuracy | see [`HistogramParams`] |
+/// | `model` | `HistogramParams::default()` (100 bins, `epsilon = 1e-10`, per-channel range) | measurement model trained for the single-contact accuracy | see [`HistogramParams`] |
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DatasetReportOptions {
     /// Identity class of the Fig. 3-like sweep.

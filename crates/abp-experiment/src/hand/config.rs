@@ -134,7 +134,7 @@ impl Default for LiveConfig {
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
 /// | `dataset` | `Builtin("hand-6")` | hand data set (one `orientation` axis in deg) | builtin name or `Dir("path")` |
-/// | `model` | `()` (100 bins, eps 1e-3, per-channel) | histograms, paper 002 Eqs. (2)-(3) | see `abp-model` |
+/// | `model` | `()` (100 bins, eps 1e-10, per-channel) | histograms, paper 002 Eqs. (2)-(3) | see `abp-model` |
 /// | `object_model` | `PerOrientation` | score a grasp with the (orientation, object) histograms at the known orientation, or `PerObject` (orientations pooled) | `PerOrientation`, `PerObject` |
 /// | `theta` | `[0, 0.05, ..., 0.95, 0.999]` | belief thresholds, Eq. (6) | each in `[0, 1]`, non-empty |
 /// | `policies` | `[Random, Intrinsic, InfoGain]` | exploration policies compared | non-empty, distinct |

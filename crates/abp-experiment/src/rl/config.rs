@@ -221,7 +221,7 @@ impl Default for ComparisonConfig {
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
 /// | `dataset` | `Builtin("rl-1d")` | data to replay | builtin name or `Dir("path")`; one location axis |
-/// | `model` | `()` (100 bins, eps 1e-3, per-channel) | histogram model, paper 001 Eq. (1) | see `abp-model` |
+/// | `model` | `()` (100 bins, eps 1e-10, per-channel) | histogram model, paper 001 Eq. (1) | see `abp-model` |
 /// | `theta_id` | `[0, 0.1, ..., 0.9, 0.95, 0.99, 0.999]` | thresholds, Eq. (5) (arm rows) | each in `[0, 1]`, non-empty |
 /// | `fixation` | `EveryClass` | fixation points, Eq. (6) (arm columns) | `EveryClass` or `Points([..])` inside the grid, distinct classes |
 /// | `max_contacts` | `100` | contact cap per episode | `>= 1` |

@@ -195,11 +195,16 @@ pub fn solid_checks(space: &ClassSpace, results: &[SteeringResult]) -> Vec<Check
             }
         }
     }
-    // 4.
-    let name4 = "4. decision time rises steeply with theta_id (<= 2.5 contacts below 0.5, >= 3x that at 0.9)".to_string();
-    match passive.or(active) {
-        None => checks.push(missing(&name4, "fixation run")),
-        Some(r) => {
+    // 4. The paper's statement covers every theta_loc ("varying theta_loc does not
+    // appreciably affect decision time"), so it is checked on passive and active alike.
+    let name4 = "4. decision time rises steeply with theta_id (<= 2.5 contacts below 0.5, >= 3x that at 0.9), passive and active".to_string();
+    let runs: Vec<&SteeringResult> = [passive, active].into_iter().flatten().collect();
+    if runs.is_empty() {
+        checks.push(missing(&name4, "passive or active run"));
+    } else {
+        let mut pass = true;
+        let mut details = Vec::new();
+        for r in runs {
             let low: Vec<f64> = r
                 .theta_id
                 .iter()
@@ -208,22 +213,32 @@ pub fn solid_checks(space: &ClassSpace, results: &[SteeringResult]) -> Vec<Check
                 .map(|(_, s)| s.taps.mean())
                 .collect();
             let low_max = low.iter().copied().fold(0.0, f64::max);
-            let (t5, t9) = (
+            match (
                 at(r, 0.5).map(|s| s.taps.mean()),
                 at(r, THETA).map(|s| s.taps.mean()),
-            );
-            match (t5, t9) {
-                (Some(t5), Some(t9)) => checks.push(Check {
-                    name: name4,
-                    pass: !low.is_empty() && low_max <= 2.5 && t9 >= 3.0 * t5,
-                    detail: format!(
-                        "{}: max {low_max:.2} contacts below 0.5, {t5:.2} at 0.5, {t9:.2} at 0.9 (paper: 1-2 below 0.5, ~10 at 0.9)",
+            ) {
+                (Some(t5), Some(t9)) => {
+                    pass &= !low.is_empty() && low_max <= 2.5 && t9 >= 3.0 * t5;
+                    details.push(format!(
+                        "{}: max {low_max:.2} contacts below 0.5, {t5:.2} at 0.5, {t9:.2} at 0.9",
                         r.steering.policy_name()
-                    ),
-                }),
-                _ => checks.push(missing(&name4, "thresholds 0.5 and 0.9")),
+                    ));
+                }
+                _ => {
+                    pass = false;
+                    details.push(format!(
+                        "{}: thresholds 0.5 and 0.9 missing",
+                        r.steering.policy_name()
+                    ));
+                }
             }
         }
+        details.push("paper: 1-2 below 0.5, ~10 at 0.9".into());
+        checks.push(Check {
+            name: name4,
+            pass,
+            detail: details.join("; "),
+        });
     }
     checks
 }
