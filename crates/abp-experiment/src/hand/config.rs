@@ -4,6 +4,9 @@
 
 use abp_core::{ClassSpace, LocationAxis};
 use abp_model::HistogramParams;
+
+/// Histogram regulariser of the hand experiment (its design value; see the table on [`HandSweepConfig`]).
+pub(super) const HAND_EPSILON: f64 = 1e-3;
 use abp_policy::{InfoGainParams, Objective, Unvisited};
 use abp_sim::HandSimParams;
 use serde::{Deserialize, Serialize};
@@ -134,7 +137,7 @@ impl Default for LiveConfig {
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
 /// | `dataset` | `Builtin("hand-6")` | hand data set (one `orientation` axis in deg) | builtin name or `Dir("path")` |
-/// | `model` | `()` (100 bins, eps 1e-10, per-channel) | histograms, paper 002 Eqs. (2)-(3) | see `abp-model` |
+/// | `model` | `(epsilon: 1e-3)` (100 bins, per-channel) | histograms, paper 002 Eqs. (2)-(3); the hand experiment was designed with `epsilon = 1e-3` before the library default became `1e-10` (with `1e-10` intrinsic motivation's lead over random at 0.999 shrinks below 2 SE; see `docs/experiments.md`) | see `abp-model` |
 /// | `object_model` | `PerOrientation` | score a grasp with the (orientation, object) histograms at the known orientation, or `PerObject` (orientations pooled) | `PerOrientation`, `PerObject` |
 /// | `theta` | `[0, 0.05, ..., 0.95, 0.999]` | belief thresholds, Eq. (6) | each in `[0, 1]`, non-empty |
 /// | `policies` | `[Random, Intrinsic, InfoGain]` | exploration policies compared | non-empty, distinct |
@@ -181,7 +184,10 @@ impl Default for HandSweepConfig {
     fn default() -> Self {
         Self {
             dataset: DatasetSource::Builtin("hand-6".into()),
-            model: HistogramParams::default(),
+            model: HistogramParams {
+                epsilon: HAND_EPSILON,
+                ..HistogramParams::default()
+            },
             object_model: ObjectModel::default(),
             theta: hand_thresholds(),
             policies: vec![
