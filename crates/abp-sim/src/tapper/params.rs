@@ -76,8 +76,8 @@ pub fn default_taxels() -> Vec<TaxelSpec> {
 /// | `baseline_counts` | 40 | mean resting reading | `[0, full scale)` |
 /// | `peak_counts` | 150 | strongest taxel, 12 mm rod, centred, `y = 0` | > 0, fits the ADC |
 /// | `taxel_gain_spread` | 0.1 | s.d. of fixed per-taxel gains (log-normal) | `[0, 1)` |
-/// | `noise_counts` | 0.6 | additive sensor noise s.d. per sample | >= 0 |
-/// | `tap_gain_jitter` | 0.06 | s.d. of a per-tap gain factor | `[0, 0.5)` |
+/// | `noise_counts` | 0.4 | additive sensor noise s.d. per sample | >= 0 |
+/// | `tap_gain_jitter` | 0.04 | s.d. of a per-tap gain factor | `[0, 0.5)` |
 /// | `position_jitter_mm` | 0.03 | s.d. of the actual `x` per tap | >= 0 |
 /// | `depth_jitter_mm` | 0.02 | s.d. of the actual `y` per tap | >= 0 |
 /// | `onset_jitter_s` | 0.005 | sampling phase, uniform in `[0, onset_jitter)` | >= 0 |
@@ -189,8 +189,8 @@ impl Default for TapperSimParams {
             baseline_counts: 40.0,
             peak_counts: 150.0,
             taxel_gain_spread: 0.1,
-            noise_counts: 0.6,
-            tap_gain_jitter: 0.06,
+            noise_counts: 0.4,
+            tap_gain_jitter: 0.04,
             position_jitter_mm: 0.03,
             depth_jitter_mm: 0.02,
             onset_jitter_s: 0.005,
@@ -217,11 +217,16 @@ fn non_negative(field: &str, v: f64) -> Result<()> {
 
 impl TapperSimParams {
     /// The 1-D tapper of paper 001 Sec. II-B: 16 mm horizontal range at a fixed vertical position.
+    ///
+    /// It keeps the earlier read-out noise (`noise_counts` 0.6, `tap_gain_jitter` 0.06):
+    /// the quieter 2-D defaults broke the RL sweep's check 2 (docs/simulators.md, Sec. 5).
     pub fn rl_1d() -> Self {
         Self {
             x_range_mm: 16.0,
             y_range_mm: None,
             centre_x_mm: 8.0,
+            noise_counts: 0.6,
+            tap_gain_jitter: 0.06,
             ..Self::default()
         }
     }
