@@ -71,19 +71,24 @@ fn rl_config(args: &SweepArgs, mut config: RlSweepConfig) -> anyhow::Result<RlSw
     Ok(config)
 }
 
-fn run_rl(args: &SweepArgs, config: RlSweepConfig, name: &str) -> anyhow::Result<()> {
-    let config = rl_config(args, config)?;
-    let options = SweepOptions {
+/// Where and how a sweep named `name` runs, from the flags (default output `results/<name>`).
+fn sweep_options(args: &SweepArgs, name: &str, shard: Option<Shard>) -> SweepOptions {
+    SweepOptions {
         out: args
             .out
             .clone()
             .unwrap_or_else(|| workspace_root().join("results").join(name)),
         resume: args.resume,
-        shard: None,
+        shard,
         threads: args.threads,
         git_revision: git_revision(),
         datasets_root: workspace_root().join("datasets"),
-    };
+    }
+}
+
+fn run_rl(args: &SweepArgs, config: RlSweepConfig, name: &str) -> anyhow::Result<()> {
+    let config = rl_config(args, config)?;
+    let options = sweep_options(args, name, None);
     let progress = Progress::new();
     let outcome = run_rl_sweep(&config, &options, &progress);
     progress.finish();
@@ -134,17 +139,7 @@ fn hand_config(args: &SweepArgs, mut config: HandSweepConfig) -> anyhow::Result<
 
 fn run_hand(args: &SweepArgs, config: HandSweepConfig, name: &str) -> anyhow::Result<()> {
     let config = hand_config(args, config)?;
-    let options = SweepOptions {
-        out: args
-            .out
-            .clone()
-            .unwrap_or_else(|| workspace_root().join("results").join(name)),
-        resume: args.resume,
-        shard: None,
-        threads: args.threads,
-        git_revision: git_revision(),
-        datasets_root: workspace_root().join("datasets"),
-    };
+    let options = sweep_options(args, name, None);
     let progress = Progress::new();
     let outcome = run_hand_sweep(&config, &options, &progress);
     progress.finish();
@@ -211,21 +206,11 @@ pub(crate) fn run(args: SweepArgs) -> anyhow::Result<()> {
         (SweepFile::Hand(c), name) => return run_hand(&args, c, &name),
     };
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
-    let out = args.out.clone().unwrap_or_else(|| {
-        let mut n = name.clone();
-        if let Some(s) = shard {
-            n.push_str(&format!("-shard{}of{}", s.index, s.count));
-        }
-        workspace_root().join("results").join(n)
-    });
-    let options = SweepOptions {
-        out,
-        resume: args.resume,
-        shard,
-        threads: args.threads,
-        git_revision: git_revision(),
-        datasets_root: workspace_root().join("datasets"),
+    let name = match shard {
+        Some(s) => format!("{name}-shard{}of{}", s.index, s.count),
+        None => name,
     };
+    let options = sweep_options(&args, &name, shard);
     let progress = Progress::new();
     let outcome = run_solid_sweep(&config, &options, &progress);
     progress.finish();
