@@ -54,8 +54,8 @@ pub fn default_taxels() -> Vec<TaxelSpec> {
 /// | `rod_diameters_mm` | 4, 6, 8, 10, 12 | the objects | each > 0 |
 /// | `fingertip_length_mm` | 14.5 | sensing pad length (parabolic part of the profile) | > 0 |
 /// | `fingertip_width_mm` | 13 | pad width (contact integration across `v`) | > 0 |
-/// | `length_radius_mm` | 30 | radius of curvature along the pad, `rho_L` | > 0 |
-/// | `edge_radius_mm` | 8 | extra curvature beyond the pad (base, tip), `rho_E` | > 0 |
+/// | `length_radius_mm` | 60 | radius of curvature along the pad, `rho_L` | > 0 |
+/// | `edge_radius_mm` | 30 | extra curvature beyond the pad (base, tip), `rho_E` | > 0 |
 /// | `width_radius_mm` | 6.5 | radius of curvature across the pad, `rho_W` | > 0 |
 /// | `taxels` | [`default_taxels`] | taxel centres `(u, v)` | >= 1 |
 /// | `rf_sigma_mm` | 2.0 | receptive-field centre width `sigma_c` (~8 mm field) | > 0 |
@@ -167,8 +167,8 @@ impl Default for TapperSimParams {
             rod_diameters_mm: vec![4.0, 6.0, 8.0, 10.0, 12.0],
             fingertip_length_mm: 14.5,
             fingertip_width_mm: 13.0,
-            length_radius_mm: 30.0,
-            edge_radius_mm: 8.0,
+            length_radius_mm: 60.0,
+            edge_radius_mm: 30.0,
             width_radius_mm: 6.5,
             taxels: default_taxels(),
             rf_sigma_mm: 2.0,
