@@ -150,6 +150,25 @@ pub trait SweepIdentity {
     fn difference(&self, other: &Self) -> Option<String>;
 }
 
+/// The first difference between two sweeps' identities — kind, resolved
+/// configuration, dataset checksum — as [`SweepIdentity::difference`] reports it.
+pub fn identity_difference<C: PartialEq>(
+    kind: (&str, &str),
+    config: (&C, &C),
+    checksum: (&str, &str),
+) -> Option<String> {
+    if kind.0 != kind.1 {
+        return Some(format!("kind {} vs {}", kind.0, kind.1));
+    }
+    if config.0 != config.1 {
+        return Some("the resolved configuration differs".into());
+    }
+    if checksum.0 != checksum.1 {
+        return Some(format!("dataset checksum {} vs {}", checksum.0, checksum.1));
+    }
+    None
+}
+
 /// Checks the output folder before a run: a folder with no manifest is free; a
 /// folder with one is refused unless `resume` is set and the manifest matches.
 pub fn claim_output<M>(out: &OutputDir, manifest: &M, resume: bool) -> Result<()>

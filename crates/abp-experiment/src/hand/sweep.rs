@@ -66,19 +66,11 @@ pub struct HandManifest {
 
 impl SweepIdentity for HandManifest {
     fn difference(&self, other: &Self) -> Option<String> {
-        if self.kind != other.kind {
-            return Some(format!("kind {} vs {}", self.kind, other.kind));
-        }
-        if self.config != other.config {
-            return Some("the resolved configuration differs".into());
-        }
-        if self.dataset_checksum != other.dataset_checksum {
-            return Some(format!(
-                "dataset checksum {} vs {}",
-                self.dataset_checksum, other.dataset_checksum
-            ));
-        }
-        None
+        crate::output::identity_difference(
+            (&self.kind, &other.kind),
+            (&self.config, &other.config),
+            (&self.dataset_checksum, &other.dataset_checksum),
+        )
     }
 }
 

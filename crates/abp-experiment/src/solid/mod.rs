@@ -76,17 +76,12 @@ pub struct SolidManifest {
 
 impl SweepIdentity for SolidManifest {
     fn difference(&self, other: &Self) -> Option<String> {
-        if self.kind != other.kind {
-            return Some(format!("kind {} vs {}", self.kind, other.kind));
-        }
-        if self.config != other.config {
-            return Some("the resolved configuration differs".into());
-        }
-        if self.dataset_checksum != other.dataset_checksum {
-            return Some(format!(
-                "dataset checksum {} vs {}",
-                self.dataset_checksum, other.dataset_checksum
-            ));
+        if let Some(d) = crate::output::identity_difference(
+            (&self.kind, &other.kind),
+            (&self.config, &other.config),
+            (&self.dataset_checksum, &other.dataset_checksum),
+        ) {
+            return Some(d);
         }
         if self.shard != other.shard {
             return Some(format!("shard {:?} vs {:?}", self.shard, other.shard));
