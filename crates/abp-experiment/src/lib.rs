@@ -11,6 +11,7 @@ mod likelihood_table;
 pub mod montecarlo;
 mod observer;
 pub mod output;
+mod pool;
 mod prepare;
 pub mod report;
 mod results;

@@ -23,6 +23,7 @@ use super::predictor::{build_predictor, resimulate};
 use crate::config::DatasetSource;
 use crate::observer::SweepObserver;
 use crate::output::{OutputDir, SweepIdentity, claim_output, read_ron, write_ron};
+use crate::pool::build_pool;
 use crate::prepare::resolve_dataset;
 use crate::report::Check;
 use crate::solid::SweepOptions;
@@ -199,23 +200,6 @@ fn jobs(config: &ResolvedHandSweep, n_objects: usize) -> Vec<Job> {
 
 fn part_path(out: &OutputDir, name: &str) -> PathBuf {
     out.file("parts").join(name)
-}
-
-fn build_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
-    let mut b = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        if n == 0 {
-            return Err(ExperimentError::InvalidConfig {
-                field: "threads",
-                reason: "must be at least 1".into(),
-            });
-        }
-        b = b.num_threads(n);
-    }
-    b.build().map_err(|e| ExperimentError::InvalidConfig {
-        field: "threads",
-        reason: e.to_string(),
-    })
 }
 
 /// The hand simulator a builtin recipe was built with (`None` for a data set folder).

@@ -44,6 +44,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::observer::SweepObserver;
 use crate::output::{OutputDir, SweepIdentity, claim_output, read_ron, write_atomic, write_ron};
+use crate::pool::build_pool;
 use crate::prepare::{prepare_replay, resolve_dataset};
 use crate::report::{Check, Report};
 use crate::solid::SweepOptions;
@@ -154,23 +155,6 @@ fn compare_file(k: usize, spec: &LearnerSpec, j: usize) -> String {
 
 fn part_path(out: &OutputDir, name: &str) -> PathBuf {
     out.file("parts").join(name)
-}
-
-fn build_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
-    let mut b = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        if n == 0 {
-            return Err(ExperimentError::InvalidConfig {
-                field: "threads",
-                reason: "must be at least 1".into(),
-            });
-        }
-        b = b.num_threads(n);
-    }
-    b.build().map_err(|e| ExperimentError::InvalidConfig {
-        field: "threads",
-        reason: e.to_string(),
-    })
 }
 
 /// A learning block to run: its part index, file name, learner and ratio.

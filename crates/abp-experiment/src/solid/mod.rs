@@ -19,6 +19,7 @@ use crate::observer::SweepObserver;
 use crate::output::{
     OutputDir, Shard, SweepIdentity, claim_output, read_ron, write_atomic, write_ron,
 };
+use crate::pool::build_pool;
 use crate::prepare::{prepare_replay, resolve_dataset};
 use crate::report::{Check, Report};
 use crate::results::{per_location_csv, results_csv};
@@ -211,23 +212,6 @@ pub fn run_solid_sweep(
         results,
         checks,
         monte_carlo_s,
-    })
-}
-
-fn build_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
-    let mut b = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = threads {
-        if n == 0 {
-            return Err(ExperimentError::InvalidConfig {
-                field: "threads",
-                reason: "must be at least 1".into(),
-            });
-        }
-        b = b.num_threads(n);
-    }
-    b.build().map_err(|e| ExperimentError::InvalidConfig {
-        field: "threads",
-        reason: e.to_string(),
     })
 }
 
