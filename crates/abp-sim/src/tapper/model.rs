@@ -96,7 +96,9 @@ impl TapperModel {
             .collect();
         let columns = col_v.len();
         // b never exceeds the deepest indentation: D0 plus the jitter and mounting tails.
-        let b_max = p.depth_at_y0_mm + 1.0 + 8.0 * (p.depth_jitter_mm + p.mount_jitter_mm);
+        let b_max = p.depth_at_y0_mm
+            + 1.0
+            + 8.0 * (p.depth_jitter_mm + p.mount_jitter_mm + p.mount_depth_jitter_mm);
         let table_step = b_max / (TABLE_SIZE - 1) as f64;
         let half_w = 0.5 * p.fingertip_width_mm;
         let nv = (2.0 * half_w / h).ceil() as usize + 1;

@@ -82,6 +82,8 @@ pub fn default_taxels() -> Vec<TaxelSpec> {
 /// | `depth_jitter_mm` | 0.02 | s.d. of the actual `y` per tap | >= 0 |
 /// | `onset_jitter_s` | 0.005 | sampling phase, uniform in `[0, onset_jitter)` | >= 0 |
 /// | `mount_jitter_mm` | 0.2 | s.d. of each rod's horizontal mounting offset, per session | >= 0 |
+/// | `mount_depth_jitter_mm` | 0.0 | s.d. of each rod's mounting offset in the tapping direction, per session | >= 0 |
+/// | `session_gain_drift` | 0.0 | s.d. of each taxel's log-sensitivity change from one session to the next | >= 0 |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TapperSimParams {
@@ -155,6 +157,12 @@ pub struct TapperSimParams {
     pub onset_jitter_s: f64,
     /// Spread of each rod's horizontal mounting offset per session (rods are remounted for each collection).
     pub mount_jitter_mm: f64,
+    /// Spread of each rod's mounting offset in the tapping direction per session
+    /// (a rod mounted closer is indented deeper at every location).
+    pub mount_depth_jitter_mm: f64,
+    /// Spread of each taxel's log-sensitivity drift per session (foam and
+    /// capacitance drift between collections), relative to the sensor's fixed gains.
+    pub session_gain_drift: f64,
 }
 
 impl Default for TapperSimParams {
@@ -195,6 +203,8 @@ impl Default for TapperSimParams {
             depth_jitter_mm: 0.02,
             onset_jitter_s: 0.005,
             mount_jitter_mm: 0.2,
+            mount_depth_jitter_mm: 0.0,
+            session_gain_drift: 0.0,
         }
     }
 }
@@ -374,6 +384,8 @@ impl TapperSimParams {
         non_negative("depth_jitter_mm", self.depth_jitter_mm)?;
         non_negative("onset_jitter_s", self.onset_jitter_s)?;
         non_negative("mount_jitter_mm", self.mount_jitter_mm)?;
+        non_negative("mount_depth_jitter_mm", self.mount_depth_jitter_mm)?;
+        non_negative("session_gain_drift", self.session_gain_drift)?;
         Ok(())
     }
 }

@@ -16,6 +16,8 @@ use crate::Result;
 const MOUNT_KEY: u64 = 0xD81F_7000;
 /// Seed-stream key of the per-tap noise.
 const NOISE_KEY: u64 = 0x7A90_0000;
+/// Seed-stream key of each taxel's sensitivity drift in a session.
+const DRIFT_KEY: u64 = 0xD41F_7000;
 
 /// A simulated fingertip on a Cartesian robot tapping rods (paper 000 Sec. IV).
 ///
@@ -25,10 +27,12 @@ const NOISE_KEY: u64 = 0x7A90_0000;
 /// `stream_rng(seed, [NOISE, session, object, visit])`, `visit` counting the
 /// installs of that object), so sessions and rods can run in any order or in parallel.
 /// A session models one data collection: every rod is mounted afresh, with an
-/// unknown horizontal offset (s.d. `mount_jitter_mm`) fixed for that (session,
-/// rod) and drawn from `stream_rng(seed, [MOUNT, session, rod])`; the vertical
-/// alignment is set by the rod mounts (paper 000: centres offset so that the
-/// closest points align).
+/// unknown horizontal offset (s.d. `mount_jitter_mm`) and an unknown offset in
+/// the tapping direction (s.d. `mount_depth_jitter_mm`: the rod mounts align the
+/// closest points only to within that, paper 000 Sec. IV) fixed for that (session,
+/// rod) and drawn from `stream_rng(seed, [MOUNT, session, rod])`; and every
+/// taxel's sensitivity drifts by a factor `exp(N(0, session_gain_drift^2))`
+/// fixed for that (session, taxel), drawn from `stream_rng(seed, [DRIFT, session])`.
 #[derive(Debug, Clone)]
 pub struct TapperSim {
     model: Arc<TapperModel>,
@@ -38,6 +42,8 @@ pub struct TapperSim {
     session: u64,
     /// Mounting offset `(x, y)` of the installed rod, mm.
     mount: [f64; 2],
+    /// Sensitivity factor of each taxel in this session.
+    session_gain: Vec<f64>,
     object: usize,
     visits: Vec<u64>,
     rng: Pcg64Mcg,
@@ -86,6 +92,7 @@ impl TapperSim {
             seed,
             session,
             mount: [0.0; 2],
+            session_gain: vec![1.0; k],
             object: 0,
             visits: vec![0; n_rods],
             rng: Pcg64Mcg::seed_from_u64(0),
@@ -110,6 +117,11 @@ impl TapperSim {
     /// Starts session `session` (every rod is mounted afresh); rod 0 installed.
     pub fn set_session(&mut self, session: u64) {
         self.session = session;
+        let mut r = stream_rng(self.seed, &[DRIFT_KEY, session]);
+        let s = self.model.params().session_gain_drift;
+        for g in &mut self.session_gain {
+            *g = (s * r.sample::<f64, _>(StandardNormal)).exp();
+        }
         self.visits.fill(0);
         self.install(0);
     }
@@ -119,9 +131,15 @@ impl TapperSim {
         self.session
     }
 
-    /// The mounting offset `(x, y)` of the installed rod in this session, mm (`y` is 0).
+    /// The mounting offset `(x, y)` of the installed rod in this session, mm
+    /// (`y > 0`: the rod sits farther away, so every tap indents less).
     pub fn mount_offset_mm(&self) -> [f64; 2] {
         self.mount
+    }
+
+    /// Each taxel's sensitivity factor in this session (1 without drift).
+    pub fn session_gains(&self) -> &[f64] {
+        &self.session_gain
     }
 
     /// Number of rods.
@@ -150,8 +168,11 @@ impl TapperSim {
         self.object = object;
         // The rod's mounting offset: fixed for (session, rod), whatever the install order.
         let mut r = stream_rng(self.seed, &[MOUNT_KEY, self.session, object as u64]);
-        let s = self.model.params().mount_jitter_mm;
-        self.mount = [s * r.sample::<f64, _>(StandardNormal), 0.0];
+        let p = self.model.params();
+        let (sx, sy) = (p.mount_jitter_mm, p.mount_depth_jitter_mm);
+        let dx = sx * r.sample::<f64, _>(StandardNormal);
+        let dy = sy * r.sample::<f64, _>(StandardNormal);
+        self.mount = [dx, dy];
         let visit = self.visits[object];
         self.visits[object] += 1;
         self.rng = stream_rng(self.seed, &[NOISE_KEY, self.session, object as u64, visit]);
@@ -246,7 +267,8 @@ impl CartesianTapper for TapperSim {
         let mut values = vec![0.0; samples * k_n];
         for j in 0..samples {
             for k in 0..k_n {
-                let signal = model.gains()[k] * tap_gain * self.course[j * k_n + k];
+                let signal =
+                    model.gains()[k] * self.session_gain[k] * tap_gain * self.course[j * k_n + k];
                 let noise = p.noise_counts * self.normal();
                 let raw = (model.baselines()[k] + signal + noise)
                     .round()
@@ -278,5 +300,58 @@ mod tests {
         b.set_object(2).unwrap();
         assert_ne!(a.tap_at(&at).unwrap(), b.tap_at(&at).unwrap());
         assert!(a.set_object(5).is_err());
+    }
+
+    #[test]
+    fn sessions_differ_in_mounting_and_sensitivity_only_when_asked() {
+        let still = TapperSimParams::default();
+        let mut a = TapperSim::new(&still, 7).unwrap();
+        assert_eq!(a.mount_offset_mm()[1], 0.0);
+        assert!(a.session_gains().iter().all(|&g| g == 1.0));
+        let drifting = TapperSimParams {
+            mount_depth_jitter_mm: 0.2,
+            session_gain_drift: 0.1,
+            ..still
+        };
+        let mut b = TapperSim::new(&drifting, 7).unwrap();
+        b.set_object(3).unwrap();
+        let (m0, g0) = (b.mount_offset_mm(), b.session_gains().to_vec());
+        assert!(m0[1] != 0.0 && m0[1].abs() < 1.0, "{m0:?}");
+        assert!(
+            g0.iter().all(|&g| g != 1.0 && (0.5..2.0).contains(&g)),
+            "{g0:?}"
+        );
+        // Fixed within a session whatever the install order; redrawn in the next one.
+        b.set_object(1).unwrap();
+        b.set_object(3).unwrap();
+        assert_eq!(b.mount_offset_mm(), m0);
+        assert_eq!(b.session_gains(), &g0[..]);
+        b.set_session(1);
+        b.set_object(3).unwrap();
+        assert_ne!(b.mount_offset_mm()[1], m0[1]);
+        assert_ne!(b.session_gains(), &g0[..]);
+        // Same noise streams: a rod mounted closer (negative offset) reads more, farther less.
+        let depth_only = TapperSimParams {
+            mount_depth_jitter_mm: 0.2,
+            ..TapperSimParams::default()
+        };
+        let mut c = TapperSim::new(&depth_only, 7).unwrap();
+        let at = Position::new(&[10.0, 1.0]).unwrap();
+        let peak = |c: &Contact| c.values().iter().copied().fold(f64::MIN, f64::max);
+        let mut signs = [false; 2];
+        for rod in 0..5 {
+            a.set_object(rod).unwrap();
+            c.set_object(rod).unwrap();
+            let offset = c.mount_offset_mm()[1];
+            let (still_peak, moved_peak) =
+                (peak(&a.tap_at(&at).unwrap()), peak(&c.tap_at(&at).unwrap()));
+            assert_eq!(
+                moved_peak > still_peak,
+                offset < 0.0,
+                "rod {rod}: offset {offset}"
+            );
+            signs[usize::from(offset < 0.0)] = true;
+        }
+        assert!(signs[0] && signs[1], "both signs among the five rods");
     }
 }
