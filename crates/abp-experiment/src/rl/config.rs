@@ -142,7 +142,7 @@ impl Default for LearningRunConfig {
 /// |------|---------|---------|-------|
 /// | `ratios` | `Even(count: 100, max: 0.4)` | values of `alpha / beta` | each finite, `>= 0` |
 /// | `trials` | `5000` | learning trials per run | `>= 1` |
-/// | `repeats` | `10` | independent runs per ratio | `>= 1` |
+/// | `repeats` | `30` | independent runs per ratio (the mean of 10 moves the share of ratios within 5 % of the optimum by +/- 15 points between seeds) | `>= 1` |
 /// | `learner` | `OptimisticGreedy((initial_value: 100.0))` | the learner | any `LearnerSpec` |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -162,7 +162,7 @@ impl Default for RiskSweepConfig {
         Self {
             ratios: RiskRatios::default(),
             trials: 5000,
-            repeats: 10,
+            repeats: 30,
             learner: LearnerSpec::default(),
         }
     }

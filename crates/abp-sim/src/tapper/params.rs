@@ -229,7 +229,10 @@ impl TapperSimParams {
     /// The 1-D tapper of paper 001 Sec. II-B: 16 mm horizontal range at a fixed vertical position.
     ///
     /// It keeps the earlier read-out noise (`noise_counts` 0.6, `tap_gain_jitter` 0.06):
-    /// the quieter 2-D defaults broke the RL sweep's check 2 (docs/simulators.md, Sec. 5).
+    /// the quieter 2-D defaults broke the RL sweep's check 2; and its taxels drift
+    /// in sensitivity between the two collections (`session_gain_drift` 0.12), which
+    /// makes its errors and the RL landscape closer to paper 001 Fig. 5
+    /// (docs/simulators.md, "Recalibration of the session drift").
     pub fn rl_1d() -> Self {
         Self {
             x_range_mm: 16.0,
@@ -237,6 +240,7 @@ impl TapperSimParams {
             centre_x_mm: 8.0,
             noise_counts: 0.6,
             tap_gain_jitter: 0.06,
+            session_gain_drift: 0.12,
             ..Self::default()
         }
     }
