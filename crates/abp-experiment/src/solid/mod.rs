@@ -14,6 +14,7 @@ use abp_core::ClassSpace;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{ResolvedSolidSweep, SolidSweepConfig};
+use crate::held_out_rows;
 use crate::montecarlo::{MonteCarloParams, SteeringResult, run_steering_observed};
 use crate::observer::SweepObserver;
 use crate::output::{
@@ -126,7 +127,18 @@ pub fn run_solid_sweep(
         .steering
         .contains(&crate::config::Steering::InfoGain)
     {
-        let rows = prepared.model.likelihood_matrix(&prepared.dataset.train)?;
+        // Held-out rows (two folds of the training split), or in-sample rows when a
+        // class has a single training contact.
+        let params = config.model.check()?;
+        let rows = match held_out_rows(&prepared.setup.space, &prepared.dataset.train, &params)? {
+            Some(rows) => rows,
+            None => {
+                tracing::warn!(
+                    "a class has one training contact: the information-gain predictor uses in-sample rows"
+                );
+                prepared.model.likelihood_matrix(&prepared.dataset.train)?
+            }
+        };
         prepared.setup =
             prepared
                 .setup
