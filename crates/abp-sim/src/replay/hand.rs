@@ -5,12 +5,10 @@
 use std::sync::Arc;
 
 use abp_core::{ClassSpace, Contact, ContactSet, JointClass};
-use abp_hw::{ContactShape, Degrees, HAND_CHANNELS, Hand, HwError, WristRange};
-use rand::{RngExt, SeedableRng};
-use rand_pcg::Pcg64Mcg;
+use abp_hw::{ContactShape, Degrees, HAND_CHANNELS, Hand, WristRange};
 
 use super::ReplayIndex;
-use super::tapper::class_on_axis;
+use super::draw::{ReplayDraw, class_on_axis};
 use crate::{Result, SimError};
 
 /// A hand replaying a recorded hand dataset (one location axis: the wrist
@@ -21,12 +19,9 @@ use crate::{Result, SimError};
 /// [`grasp_index`](Self::grasp_index) draws without copying.
 #[derive(Debug, Clone)]
 pub struct ReplayHand {
-    index: Arc<ReplayIndex>,
+    draw: ReplayDraw,
     wrist: WristRange,
     orientation: Degrees,
-    object: usize,
-    rng: Pcg64Mcg,
-    last: Option<usize>,
 }
 
 impl ReplayHand {
@@ -58,10 +53,7 @@ impl ReplayHand {
         Ok(Self {
             orientation: wrist.min,
             wrist,
-            index,
-            object: 0,
-            rng: Pcg64Mcg::seed_from_u64(seed),
-            last: None,
+            draw: ReplayDraw::new(index, seed),
         })
     }
 
@@ -72,63 +64,44 @@ impl ReplayHand {
 
     /// The shared index.
     pub fn index(&self) -> &Arc<ReplayIndex> {
-        &self.index
+        self.draw.index()
     }
 
     /// Restarts the generator from `seed`.
     pub fn reseed(&mut self, seed: u64) {
-        self.rng = Pcg64Mcg::seed_from_u64(seed);
+        self.draw.reseed(seed);
     }
 
     /// Installs object `object`.
     pub fn set_object(&mut self, object: usize) -> abp_hw::Result<()> {
-        let count = self.index.space().n_id();
-        if object >= count {
-            return Err(HwError::UnknownObject {
-                index: object,
-                count,
-            });
-        }
-        self.object = object;
-        Ok(())
+        self.draw.set_object(object)
     }
 
     /// The installed object.
     pub fn object(&self) -> usize {
-        self.object
+        self.draw.object()
     }
 
     /// Orientation class of the current wrist orientation.
     pub fn location(&self) -> usize {
-        let a = &self.index.space().location().axes()[0];
+        let a = &self.index().space().location().axes()[0];
         class_on_axis(self.orientation.0, a.origin, a.step, a.classes)
     }
 
     /// Joint class of the current orientation and object.
     pub fn joint_class(&self) -> JointClass {
-        self.index.space().joint(self.location(), self.object)
+        self.draw.joint_class(self.location())
     }
 
     /// Draws a recorded contact of the current class and returns its index in the split.
     pub fn grasp_index(&mut self) -> abp_hw::Result<usize> {
         let n = self.joint_class();
-        let list = self.index.contacts_of(n);
-        if list.is_empty() {
-            let space = self.index.space();
-            return Err(HwError::NoRecording {
-                joint_class: n.0,
-                location: space.loc_of(n),
-                identity: space.id_of(n),
-            });
-        }
-        let t = list[self.rng.random_range(0..list.len())];
-        self.last = Some(t);
-        Ok(t)
+        self.draw.draw(n)
     }
 
     /// Index of the contact the last grasp returned.
     pub fn last_index(&self) -> Option<usize> {
-        self.last
+        self.draw.last()
     }
 }
 
@@ -139,7 +112,7 @@ impl Hand for ReplayHand {
 
     fn contact_shape(&self) -> ContactShape {
         ContactShape {
-            samples: self.index.set().samples(),
+            samples: self.index().set().samples(),
             channels: HAND_CHANNELS,
         }
     }
@@ -156,7 +129,7 @@ impl Hand for ReplayHand {
 
     fn close_until_contact(&mut self) -> abp_hw::Result<Contact> {
         let t = self.grasp_index()?;
-        Ok(self.index.set().contact(t).to_owned())
+        Ok(self.draw.contact(t))
     }
 
     fn open(&mut self) -> abp_hw::Result<()> {

@@ -1,5 +1,6 @@
 //! Replay backends: the papers' "virtual environment" over a recorded dataset split.
 
+mod draw;
 mod hand;
 mod index;
 mod tapper;

@@ -5,23 +5,10 @@ use std::sync::Arc;
 
 use abp_core::{ClassSpace, Contact, ContactSet, JointClass};
 use abp_hw::{AxisRange, CartesianTapper, ContactShape, HwError, Millimetres, Position, Workspace};
-use rand::{RngExt, SeedableRng};
-use rand_pcg::Pcg64Mcg;
 
 use super::ReplayIndex;
+use super::draw::{ReplayDraw, class_on_axis};
 use crate::Result;
-
-/// Location class of `v` on an axis of `classes` classes starting at `origin`:
-/// `floor((v - origin) / step)`, with values within `1e-9` class widths below a
-/// boundary counted in the upper class, and the top edge in the last class.
-pub(crate) fn class_on_axis(v: f64, origin: f64, step: f64, classes: usize) -> usize {
-    let rel = ((v - origin) / step + 1e-9).floor();
-    if rel <= 0.0 {
-        0
-    } else {
-        (rel as usize).min(classes - 1)
-    }
-}
 
 /// A tapper replaying a recorded split.
 ///
@@ -34,12 +21,9 @@ pub(crate) fn class_on_axis(v: f64, origin: f64, step: f64, classes: usize) -> u
 /// can look up a precomputed likelihood row.
 #[derive(Debug, Clone)]
 pub struct ReplayTapper {
-    index: Arc<ReplayIndex>,
+    draw: ReplayDraw,
     workspace: Workspace,
     position: Position,
-    object: usize,
-    rng: Pcg64Mcg,
-    last: Option<usize>,
 }
 
 impl ReplayTapper {
@@ -64,12 +48,9 @@ impl ReplayTapper {
             *p = a.min.0;
         }
         Ok(Self {
-            index,
+            draw: ReplayDraw::new(index, seed),
             workspace,
             position,
-            object: 0,
-            rng: Pcg64Mcg::seed_from_u64(seed),
-            last: None,
         })
     }
 
@@ -80,35 +61,27 @@ impl ReplayTapper {
 
     /// The shared index.
     pub fn index(&self) -> &Arc<ReplayIndex> {
-        &self.index
+        self.draw.index()
     }
 
     /// Restarts the generator from `seed` (e.g. one seed per Monte Carlo trial).
     pub fn reseed(&mut self, seed: u64) {
-        self.rng = Pcg64Mcg::seed_from_u64(seed);
+        self.draw.reseed(seed);
     }
 
     /// Installs object (identity) `object`.
     pub fn set_object(&mut self, object: usize) -> abp_hw::Result<()> {
-        let count = self.index.space().n_id();
-        if object >= count {
-            return Err(HwError::UnknownObject {
-                index: object,
-                count,
-            });
-        }
-        self.object = object;
-        Ok(())
+        self.draw.set_object(object)
     }
 
     /// The installed object.
     pub fn object(&self) -> usize {
-        self.object
+        self.draw.object()
     }
 
     /// Flat location class of the current position.
     pub fn location(&self) -> usize {
-        let grid = self.index.space().location();
+        let grid = self.index().space().location();
         grid.axes()
             .iter()
             .zip(self.position.as_mm())
@@ -119,13 +92,14 @@ impl ReplayTapper {
 
     /// Joint class of the current position and object.
     pub fn joint_class(&self) -> JointClass {
-        self.index.space().joint(self.location(), self.object)
+        self.draw.joint_class(self.location())
     }
 
     /// Moves to the representative point of flat location class `l` (`origin + c * step`
     /// on each axis).
     pub fn move_to_location(&mut self, l: usize) -> abp_hw::Result<Position> {
-        let grid = self.index.space().location();
+        let index = Arc::clone(self.index());
+        let grid = index.space().location();
         if l >= grid.len() {
             return Err(HwError::Core(abp_core::CoreError::IndexOutOfRange {
                 what: "location".into(),
@@ -143,23 +117,12 @@ impl ReplayTapper {
     /// Draws a recorded contact of the current class and returns its index in the split.
     pub fn tap_index(&mut self) -> abp_hw::Result<usize> {
         let n = self.joint_class();
-        let list = self.index.contacts_of(n);
-        if list.is_empty() {
-            let space = self.index.space();
-            return Err(HwError::NoRecording {
-                joint_class: n.0,
-                location: space.loc_of(n),
-                identity: space.id_of(n),
-            });
-        }
-        let t = list[self.rng.random_range(0..list.len())];
-        self.last = Some(t);
-        Ok(t)
+        self.draw.draw(n)
     }
 
     /// Index of the contact the last tap returned.
     pub fn last_index(&self) -> Option<usize> {
-        self.last
+        self.draw.last()
     }
 }
 
@@ -169,7 +132,7 @@ impl CartesianTapper for ReplayTapper {
     }
 
     fn contact_shape(&self) -> ContactShape {
-        let set = self.index.set();
+        let set = self.index().set();
         ContactShape {
             samples: set.samples(),
             channels: set.channels(),
@@ -188,21 +151,6 @@ impl CartesianTapper for ReplayTapper {
 
     fn tap(&mut self) -> abp_hw::Result<Contact> {
         let t = self.tap_index()?;
-        Ok(self.index.set().contact(t).to_owned())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn class_on_axis_counts_edges_upwards() {
-        assert_eq!(class_on_axis(0.0, 0.0, 0.4, 10), 0);
-        assert_eq!(class_on_axis(0.4 * 7.0, 0.0, 0.4, 10), 7);
-        assert_eq!(class_on_axis(1.2, 0.0, 0.4, 10), 3);
-        assert_eq!(class_on_axis(4.0, 0.0, 0.4, 10), 9);
-        assert_eq!(class_on_axis(0.399, 0.0, 0.4, 10), 0);
-        assert_eq!(class_on_axis(-0.1, 0.0, 0.4, 10), 0);
+        Ok(self.draw.contact(t))
     }
 }
