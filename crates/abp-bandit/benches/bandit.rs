@@ -4,8 +4,8 @@
 use std::hint::black_box;
 
 use abp_bandit::{
-    ArmGrid, EpsilonGreedyParams, GaussianThompsonParams, GridGpUcbParams, Learner, LearnerSpec,
-    NoiseModel, OptimisticGreedyParams, Ucb1Params,
+    ArmGrid, EpsilonGreedyParams, GaussianThompsonParams, GridGpThompsonParams, GridGpUcbParams,
+    Learner, LearnerSpec, NoiseModel, OptimisticGreedyParams, Ucb1Params,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 use rand::{RngExt, SeedableRng};
@@ -36,6 +36,10 @@ fn specs() -> Vec<(&'static str, LearnerSpec)> {
         (
             "grid_gp_ucb",
             LearnerSpec::GridGpUcb(GridGpUcbParams::default()),
+        ),
+        (
+            "grid_gp_thompson",
+            LearnerSpec::GridGpThompson(GridGpThompsonParams::default()),
         ),
     ]
 }

@@ -4,8 +4,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::{
     ArmGrid, EpsilonGreedy, EpsilonGreedyParams, GaussianThompson, GaussianThompsonParams,
-    GridGpUcb, GridGpUcbParams, Learner, OptimisticGreedy, OptimisticGreedyParams, Result, Ucb1,
-    Ucb1Params,
+    GridGpThompson, GridGpThompsonParams, GridGpUcb, GridGpUcbParams, Learner, OptimisticGreedy,
+    OptimisticGreedyParams, Result, Ucb1, Ucb1Params,
 };
 
 /// Which learner to run, with its parameters; reads from RON as e.g.
@@ -35,6 +35,8 @@ pub enum LearnerSpec {
     GaussianThompson(GaussianThompsonParams),
     /// [`GridGpUcb`], pooling neighbouring arms of the grid.
     GridGpUcb(GridGpUcbParams),
+    /// [`GridGpThompson`], Thompson sampling from the same grid posterior.
+    GridGpThompson(GridGpThompsonParams),
 }
 
 impl Default for LearnerSpec {
@@ -45,7 +47,7 @@ impl Default for LearnerSpec {
 
 impl LearnerSpec {
     /// Check the parameters and build the learner over the arms of `grid`
-    /// (only [`GridGpUcb`] uses the grid's shape; the others see `grid.n_arms()` plain arms).
+    /// (only [`GridGpUcb`] and [`GridGpThompson`] use the grid's shape; the others see `grid.n_arms()` plain arms).
     ///
     /// # Errors
     /// The parameter set's `check()` error, or the learner constructor's.
@@ -57,6 +59,7 @@ impl LearnerSpec {
             Self::Ucb1(p) => Box::new(Ucb1::new(n, p.check()?)?),
             Self::GaussianThompson(p) => Box::new(GaussianThompson::new(n, p.check()?)?),
             Self::GridGpUcb(p) => Box::new(GridGpUcb::new(grid, p.check()?)?),
+            Self::GridGpThompson(p) => Box::new(GridGpThompson::new(grid, p.check()?)?),
         })
     }
 
@@ -69,6 +72,7 @@ impl LearnerSpec {
             Self::Ucb1(_) => "ucb1",
             Self::GaussianThompson(_) => "gaussian_thompson",
             Self::GridGpUcb(_) => "grid_gp_ucb",
+            Self::GridGpThompson(_) => "grid_gp_thompson",
         }
     }
 }
@@ -93,6 +97,7 @@ mod tests {
                 "gaussian_thompson",
             ),
             ("GridGpUcb((row_length: 3.0))", "grid_gp_ucb"),
+            ("GridGpThompson((sample_scale: 0.5))", "grid_gp_thompson"),
         ] {
             let spec: LearnerSpec = ron::from_str(text).unwrap();
             assert_eq!(spec.name(), name);

@@ -1,8 +1,8 @@
 //! Conformance suite every learner must pass, stamped per learner by `conformance!`.
 
 use abp_bandit::{
-    ArmGrid, BanditError, EpsilonGreedyParams, GaussianThompsonParams, GridGpUcbParams, Learner,
-    LearnerSpec, NoiseModel, OptimisticGreedyParams, Ucb1Params,
+    ArmGrid, BanditError, EpsilonGreedyParams, GaussianThompsonParams, GridGpThompsonParams,
+    GridGpUcbParams, Learner, LearnerSpec, NoiseModel, OptimisticGreedyParams, Ucb1Params,
 };
 use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
@@ -136,5 +136,19 @@ conformance!(
         design_stride: 0,
         row_length: 0.5,
         ..GridGpUcbParams::default()
+    })
+);
+conformance!(
+    grid_gp_thompson,
+    LearnerSpec::GridGpThompson(GridGpThompsonParams::default())
+);
+conformance!(
+    grid_gp_thompson_plain,
+    LearnerSpec::GridGpThompson(GridGpThompsonParams {
+        design_stride: 0,
+        arm_std: 0.0,
+        noise_weight: 0.0,
+        sample_scale: 1.0,
+        ..GridGpThompsonParams::default()
     })
 );

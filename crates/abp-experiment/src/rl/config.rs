@@ -3,8 +3,8 @@
 //! the checked [`ResolvedRlSweep`].
 
 use abp_bandit::{
-    EpsilonGreedyParams, GaussianThompsonParams, GridGpUcbParams, LearnerSpec,
-    OptimisticGreedyParams, RiskReward, Ucb1Params,
+    EpsilonGreedyParams, GaussianThompsonParams, GridGpThompsonParams, GridGpUcbParams,
+    LearnerSpec, OptimisticGreedyParams, RiskReward, Ucb1Params,
 };
 use abp_core::ClassSpace;
 use abp_model::HistogramParams;
@@ -177,6 +177,7 @@ pub fn default_learners() -> Vec<LearnerSpec> {
         LearnerSpec::Ucb1(Ucb1Params::default()),
         LearnerSpec::GaussianThompson(GaussianThompsonParams::default()),
         LearnerSpec::GridGpUcb(GridGpUcbParams::default()),
+        LearnerSpec::GridGpThompson(GridGpThompsonParams::default()),
     ]
 }
 
@@ -527,7 +528,7 @@ mod tests {
         assert_eq!(c.theta_id.len(), 13);
         assert_eq!(c.fixation, FixationSet::EveryClass);
         assert_eq!(c.risk_sweep.ratios.values().len(), 100);
-        assert_eq!(c.comparison.learners.len(), 5);
+        assert_eq!(c.comparison.learners.len(), 6);
         assert!(c.risk_sweep.repeats >= 10 && c.comparison.repeats >= 20);
     }
 
