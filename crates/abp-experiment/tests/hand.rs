@@ -3,8 +3,10 @@
 //! threshold episode, the closed-form stop rule, resume, and clear errors for
 //! bad input.
 
+mod common;
+
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::Ordering;
 
 use abp_core::{ClassSpace, Identity};
 use abp_experiment::config::DatasetSource;
@@ -14,10 +16,11 @@ use abp_experiment::hand::{
     run_hand_episode, run_hand_sweep, run_live, run_simulated,
 };
 use abp_experiment::solid::SweepOptions;
-use abp_experiment::{Evidence, ExperimentError, Silent, SweepObserver};
+use abp_experiment::{Evidence, ExperimentError, Silent};
 use abp_filter::Belief;
 use abp_policy::{ActionPolicy, ExplorationParams, RandomExploration};
 use abp_sim::HandSimParams;
+use common::count::Count;
 use rand::SeedableRng;
 
 fn small_config() -> HandSweepConfig {
@@ -41,25 +44,6 @@ fn options(out: &Path, root: &Path, threads: usize, resume: bool) -> SweepOption
         threads: Some(threads),
         git_revision: None,
         datasets_root: root.to_path_buf(),
-    }
-}
-
-#[derive(Default)]
-struct Count {
-    planned: AtomicUsize,
-    trials: AtomicUsize,
-    skipped: AtomicUsize,
-}
-
-impl SweepObserver for Count {
-    fn planned(&self, configs: usize, trials: usize) {
-        self.planned.store(configs * trials, Ordering::SeqCst);
-    }
-    fn skipped(&self, _: usize, _: &str) {
-        self.skipped.fetch_add(1, Ordering::SeqCst);
-    }
-    fn trial_done(&self) {
-        self.trials.fetch_add(1, Ordering::SeqCst);
     }
 }
 

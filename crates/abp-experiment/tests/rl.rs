@@ -5,7 +5,7 @@
 mod common;
 
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::Ordering;
 
 use abp_bandit::{BanditError, LearnerSpec, RiskReward};
 use abp_experiment::config::DatasetSource;
@@ -14,8 +14,9 @@ use abp_experiment::rl::{
     RiskRatios, RlSweepConfig, run_block, run_brute_force, run_learner,
 };
 use abp_experiment::solid::SweepOptions;
-use abp_experiment::{ExperimentError, MeanSe, Silent, SweepObserver, prepare_replay};
+use abp_experiment::{ExperimentError, MeanSe, Silent, prepare_replay};
 use abp_model::HistogramParams;
+use common::count::Count;
 
 fn dataset() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
@@ -58,29 +59,6 @@ fn options(out: &Path, threads: usize, resume: bool) -> SweepOptions {
         threads: Some(threads),
         git_revision: None,
         datasets_root: out.join("datasets"),
-    }
-}
-
-#[derive(Default)]
-struct Count {
-    skipped: AtomicUsize,
-    started: AtomicUsize,
-    trials: AtomicUsize,
-    planned: AtomicUsize,
-}
-
-impl SweepObserver for Count {
-    fn planned(&self, configs: usize, trials: usize) {
-        self.planned.store(configs * trials, Ordering::SeqCst);
-    }
-    fn skipped(&self, _: usize, _: &str) {
-        self.skipped.fetch_add(1, Ordering::SeqCst);
-    }
-    fn started(&self, _: usize, _: &str) {
-        self.started.fetch_add(1, Ordering::SeqCst);
-    }
-    fn trial_done(&self) {
-        self.trials.fetch_add(1, Ordering::SeqCst);
     }
 }
 

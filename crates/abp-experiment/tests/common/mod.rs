@@ -2,6 +2,8 @@
 
 #![allow(dead_code)] // each test binary uses a different part of this module
 
+pub(crate) mod count;
+
 use std::path::Path;
 
 use abp_core::{ContactSet, Identity, LocationAxis};
