@@ -5,6 +5,7 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::argmax::argmax_arm;
+use crate::grid_prior::{GridKernel, design_mask};
 use crate::param_check::{finite, non_negative, positive};
 use crate::{ArmGrid, BanditError, Learner, Result, Valid};
 
@@ -140,26 +141,15 @@ impl GridGpUcb {
     /// [`BanditError::GridTooLarge`] if `n_arms^2` overflows `usize`.
     pub fn new(grid: ArmGrid, params: Valid<GridGpUcbParams>) -> Result<Self> {
         let n = grid.n_arms();
-        let n2 = n.checked_mul(n).ok_or(BanditError::GridTooLarge {
-            rows: grid.rows(),
-            cols: grid.cols(),
-        })?;
-        let offset = params.offset_std * params.offset_std;
-        let signal = params.signal_std * params.signal_std;
-        let mut cov = Vec::with_capacity(n2);
-        for a in 0..n {
-            for b in 0..n {
-                let d2 = grid.scaled_sq_distance(a, b, params.row_length, params.col_length)?;
-                cov.push(offset + signal * (-0.5 * d2).exp());
-            }
+        let cov = GridKernel {
+            offset_std: params.offset_std,
+            signal_std: params.signal_std,
+            row_length: params.row_length,
+            col_length: params.col_length,
+            arm_std: 0.0,
         }
-        let stride = params.design_stride;
-        let in_design: Vec<bool> = (0..n)
-            .map(|a| {
-                let (row, col) = (a / grid.cols(), a % grid.cols());
-                stride > 0 && row % stride == 0 && col % stride == 0
-            })
-            .collect();
+        .covariance(grid)?;
+        let in_design = design_mask(grid, params.design_stride);
         let design_left = in_design.iter().filter(|&&d| d).count();
         Ok(Self {
             grid,

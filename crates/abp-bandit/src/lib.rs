@@ -7,6 +7,7 @@ mod error;
 mod gp_thompson;
 mod gp_ucb;
 mod grid;
+mod grid_prior;
 mod learner;
 mod normal;
 mod optimistic_greedy;
