@@ -1,7 +1,8 @@
 //! Speed of the RL sweep of paper 001 on the shipped `rl-1d` dataset (built into
 //! `datasets/build/rl-1d` when missing): the brute-force map (16 fixation points
 //! x 10,000 episodes, each serving 13 thresholds = 2,080,000 arm-episodes), one
-//! pull, one 5,000-trial learning run, and one risk-sweep block (10 runs x 5,000).
+//! pull, one 5,000-trial learning run, and one risk-sweep block (the shipped 30
+//! runs x 5,000; the whole sweep is 100 such blocks, spread over the cores).
 
 use std::hint::black_box;
 use std::path::Path;
@@ -57,12 +58,16 @@ fn rl(c: &mut Criterion) {
         map: &brute.map,
         max_contacts: resolved.max_contacts,
         seed: resolved.seed,
-        trials: 5000,
-        repeats: 10,
+        trials: config.risk_sweep.trials,
+        repeats: config.risk_sweep.repeats,
         final_window: resolved.final_window,
         regret_every: 50,
     };
-    group.bench_function("risk_block_10x5000_at_0.2", |b| {
+    let name = format!(
+        "risk_block_{}x{}_at_0.2",
+        config.risk_sweep.repeats, config.risk_sweep.trials
+    );
+    group.bench_function(&name, |b| {
         b.iter(|| black_box(run_block(&block, &spec, ratio, &Silent).unwrap()))
     });
     group.finish();
