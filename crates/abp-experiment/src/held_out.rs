@@ -27,17 +27,20 @@ fn folds(space: &ClassSpace, train: &ContactSet) -> Option<Vec<usize>> {
     Some(fold)
 }
 
-/// The contacts of `train` in fold `f`, in order, with their positions in `train`.
-fn subset(train: &ContactSet, fold: &[usize], f: usize) -> Result<(ContactSet, Vec<usize>)> {
-    let mut set = ContactSet::empty(train.samples(), train.channels());
-    let mut at = Vec::new();
+/// The contacts of `train` in each fold, in order, with their positions in `train`.
+fn split(train: &ContactSet, fold: &[usize]) -> Result<[(ContactSet, Vec<usize>); 2]> {
+    let mut folds = [0, 1].map(|_| {
+        (
+            ContactSet::empty(train.samples(), train.channels()),
+            Vec::new(),
+        )
+    });
     for (t, (contact, class)) in train.iter().enumerate() {
-        if fold[t] == f {
-            set.push(contact, class)?;
-            at.push(t);
-        }
+        let (set, at) = &mut folds[fold[t]];
+        set.push(contact, class)?;
+        at.push(t);
     }
-    Ok((set, at))
+    Ok(folds)
 }
 
 /// Log-likelihood rows (`[train.len(), space.len()]`, Eq. 2) of every training contact,
@@ -57,12 +60,12 @@ pub fn held_out_rows(
         return Ok(None);
     };
     let n = space.len();
+    let folds = split(train, &fold)?;
     let mut data = vec![0.0; train.len() * n];
     for f in 0..2 {
-        let (fit, _) = subset(train, &fold, f)?;
-        let (score, at) = subset(train, &fold, 1 - f)?;
-        let model = HistogramModel::train(space, &fit, params)?;
-        let rows = model.likelihood_matrix(&score)?;
+        let (fit, (score, at)) = (&folds[f].0, &folds[1 - f]);
+        let model = HistogramModel::train(space, fit, params)?;
+        let rows = model.likelihood_matrix(score)?;
         for (r, &t) in at.iter().enumerate() {
             data[t * n..(t + 1) * n].copy_from_slice(rows.row(r));
         }

@@ -129,8 +129,8 @@ pub fn run_solid_sweep(
     {
         // Held-out rows (two folds of the training split), or in-sample rows when a
         // class has a single training contact.
-        let params = config.model.check()?;
-        let rows = match held_out_rows(&prepared.setup.space, &prepared.dataset.train, &params)? {
+        let params = prepared.model.params();
+        let rows = match held_out_rows(&prepared.setup.space, &prepared.dataset.train, params)? {
             Some(rows) => rows,
             None => {
                 tracing::warn!(

@@ -98,8 +98,7 @@ impl ReplayTapper {
     /// Moves to the representative point of flat location class `l` (`origin + c * step`
     /// on each axis).
     pub fn move_to_location(&mut self, l: usize) -> abp_hw::Result<Position> {
-        let index = Arc::clone(self.index());
-        let grid = index.space().location();
+        let grid = self.draw.index().space().location();
         if l >= grid.len() {
             return Err(HwError::Core(abp_core::CoreError::IndexOutOfRange {
                 what: "location".into(),
