@@ -8,7 +8,7 @@ use crate::argmax::argmax_arm;
 use crate::grid_prior::{GridKernel, design_mask};
 use crate::normal::standard_normal_pair;
 use crate::param_check::{finite, non_negative, positive};
-use crate::{ArmGrid, BanditError, Learner, Result, Valid};
+use crate::{ArmGrid, ArmStats, Learner, Result, Valid};
 
 /// Parameters of [`GridGpThompson`]. All values are in reward units (paper 001, Eq. 9) or grid
 /// cells; the kernel fields mean what they mean in [`GridGpUcbParams`](crate::GridGpUcbParams).
@@ -96,7 +96,7 @@ impl GridGpThompsonParams {
     /// Check the parameters.
     ///
     /// # Errors
-    /// [`BanditError::InvalidParam`] naming the first field outside its range.
+    /// [`BanditError::InvalidParam`](crate::BanditError::InvalidParam) naming the first field outside its range.
     pub fn check(&self) -> Result<Valid<Self>> {
         finite("prior_mean", self.prior_mean)?;
         non_negative("offset_std", self.offset_std)?;
@@ -136,11 +136,8 @@ pub struct GridGpThompson {
     noise_var: f64,
     noise_weight: f64,
     sample_scale: f64,
-    counts: Vec<u64>,
-    /// Sample mean of each arm's rewards (Welford).
-    arm_mean: Vec<f64>,
-    /// Sum of squared deviations of each arm's rewards from `arm_mean`.
-    arm_sq_dev: Vec<f64>,
+    /// Pull counts and each arm's own sample mean and squared deviations (for the noise).
+    stats: ArmStats,
     mean: Vec<f64>,
     /// Square root of the posterior covariance, row-major `n_arms x n_arms`.
     root: Vec<f64>,
@@ -158,7 +155,7 @@ impl GridGpThompson {
     /// A learner over the arms of `grid` (flat arm indices as in [`ArmGrid::arm`]).
     ///
     /// # Errors
-    /// [`BanditError::GridTooLarge`] if `n_arms^2` overflows `usize`.
+    /// [`BanditError::GridTooLarge`](crate::BanditError::GridTooLarge) if `n_arms^2` overflows `usize`.
     pub fn new(grid: ArmGrid, params: Valid<GridGpThompsonParams>) -> Result<Self> {
         let n = grid.n_arms();
         let cov = GridKernel {
@@ -178,9 +175,7 @@ impl GridGpThompson {
             noise_var: params.noise_std * params.noise_std,
             noise_weight: params.noise_weight,
             sample_scale: params.sample_scale,
-            counts: vec![0; n],
-            arm_mean: vec![0.0; n],
-            arm_sq_dev: vec![0.0; n],
+            stats: ArmStats::new(n, 0.0)?,
             mean: vec![params.prior_mean; n],
             root,
             phi: vec![0.0; n],
@@ -200,7 +195,7 @@ impl GridGpThompson {
     /// Posterior standard deviation of `arm`'s mean reward, `None` if out of range.
     #[must_use]
     pub fn posterior_std(&self, arm: usize) -> Option<f64> {
-        let n = self.counts.len();
+        let n = self.stats.n_arms();
         (arm < n).then(|| {
             self.root[arm * n..(arm + 1) * n]
                 .iter()
@@ -213,7 +208,7 @@ impl GridGpThompson {
     /// Posterior covariance of the means of arms `a` and `b`, `None` if either is out of range.
     #[must_use]
     pub fn posterior_cov(&self, a: usize, b: usize) -> Option<f64> {
-        let n = self.counts.len();
+        let n = self.stats.n_arms();
         (a < n && b < n).then(|| {
             let (ra, rb) = (
                 &self.root[a * n..(a + 1) * n],
@@ -228,10 +223,10 @@ impl GridGpThompson {
     /// (`n_a` pulls so far, `SS_a` their squared deviations); `None` if out of range.
     #[must_use]
     pub fn noise_variance(&self, arm: usize) -> Option<f64> {
-        (arm < self.counts.len()).then(|| {
+        (arm < self.stats.n_arms()).then(|| {
             if self.noise_weight > 0.0 {
-                let dof = self.counts[arm].saturating_sub(1) as f64;
-                (self.noise_weight * self.noise_var + self.arm_sq_dev[arm])
+                let dof = self.stats.counts()[arm].saturating_sub(1) as f64;
+                (self.noise_weight * self.noise_var + self.stats.squared_deviations()[arm])
                     / (self.noise_weight + dof)
             } else {
                 self.noise_var
@@ -275,7 +270,7 @@ fn semidefinite_cholesky(cov: &[f64], n: usize, tol: f64) -> Vec<f64> {
 
 impl Learner for GridGpThompson {
     fn select(&mut self, rng: &mut dyn Rng) -> usize {
-        let n = self.counts.len();
+        let n = self.stats.n_arms();
         for pair in self.work.chunks_mut(2) {
             let (z0, z1) = standard_normal_pair(rng);
             pair[0] = z0;
@@ -285,7 +280,7 @@ impl Learner for GridGpThompson {
         }
         let surveying = self.design_left > 0;
         for (a, row) in self.root.chunks_exact(n).enumerate() {
-            self.sample[a] = if surveying && !(self.in_design[a] && self.counts[a] == 0) {
+            self.sample[a] = if surveying && !(self.in_design[a] && self.stats.counts()[a] == 0) {
                 f64::NEG_INFINITY
             } else {
                 let dev: f64 = row.iter().zip(&self.work).map(|(s, z)| s * z).sum();
@@ -297,10 +292,8 @@ impl Learner for GridGpThompson {
 
     fn update(&mut self, arm: usize, reward: f64) -> Result<()> {
         self.grid.check_arm(arm)?;
-        if !reward.is_finite() {
-            return Err(BanditError::NonFiniteReward { arm, reward });
-        }
-        let n = self.counts.len();
+        self.stats.check_pull(arm, reward)?;
+        let n = self.stats.n_arms();
         let r = self.noise_variance(arm).unwrap_or(self.noise_var);
         // Rank-one Kalman update in Potter's square-root form: with phi = S^T e_arm,
         // q = |phi|^2 (prior variance of the arm) and p = q + r, the posterior root is
@@ -326,15 +319,10 @@ impl Learner for GridGpThompson {
                 *s -= f * ph;
             }
         }
-        if self.counts[arm] == 0 && self.in_design[arm] {
+        if self.stats.counts()[arm] == 0 && self.in_design[arm] {
             self.design_left -= 1;
         }
-        self.counts[arm] += 1;
-        let k = self.counts[arm] as f64;
-        let delta = reward - self.arm_mean[arm];
-        self.arm_mean[arm] += delta / k;
-        self.arm_sq_dev[arm] += delta * (reward - self.arm_mean[arm]);
-        Ok(())
+        self.stats.push(arm, reward).map(|_| ())
     }
 
     fn estimates(&self) -> &[f64] {
@@ -342,14 +330,14 @@ impl Learner for GridGpThompson {
     }
 
     fn counts(&self) -> &[u64] {
-        &self.counts
+        self.stats.counts()
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{GridGpUcb, GridGpUcbParams};
+    use crate::{BanditError, GridGpUcb, GridGpUcbParams};
     use rand::{RngExt, SeedableRng};
 
     fn params() -> GridGpThompsonParams {
