@@ -39,7 +39,7 @@ pub(crate) struct ModelArgs {
     /// Histogram bins per channel (default 100).
     #[arg(long)]
     pub(crate) bins: Option<usize>,
-    /// Regulariser added to every bin count (default 1e-10; the hand sweep keeps 1e-3).
+    /// Regulariser added to every bin count (default 1e-10; the SOLID sweep uses 1e-16, the hand sweep 1e-3).
     #[arg(long)]
     pub(crate) epsilon: Option<f64>,
     /// Bin edges per channel or global.

@@ -41,7 +41,7 @@ pub fn paper_thresholds() -> Vec<f64> {
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
 /// | `dataset` | `Builtin("solid-2d")` | data to replay | builtin name or `Dir("path")` |
-/// | `model` | `()` (100 bins, eps 1e-10, per-channel) | histogram model, Eqs. (1)-(2) | see `abp-model` |
+/// | `model` | `(epsilon: 1e-16)` (100 bins, per-channel) | histogram model, Eqs. (1)-(2); `1e-16` instead of the library's `1e-10`: the calibration of `solid-2d` (docs/simulators.md, "Recalibration with the whole-skin bulge") | see `abp-model` |
 /// | `theta_id` | `[0, 0.1, ..., 0.9, 0.95, 0.99]` | identity thresholds, Eq. (7) | each in `[0, 1]` |
 /// | `theta_loc` | same list plus `1` (passive) | location thresholds, Eq. (8), noise-free fixation | each in `[0, 1]` |
 /// | `sigma` | `[1, 2, 3, 4]` | fixation noise (class units), fully active (`theta_loc = 0`) | each `>= 0` |
@@ -51,7 +51,7 @@ pub fn paper_thresholds() -> Vec<f64> {
 /// | `max_contacts` | `100` | contact cap per episode | `>= 1` |
 /// | `trajectories` | `100` | trajectories recorded per configuration (Fig. 7) | `<= trials` |
 /// | `info_gain` | `false` | also run the information-gain policy | bool |
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolidSweepConfig {
     /// Dataset to replay.
@@ -76,6 +76,32 @@ pub struct SolidSweepConfig {
     pub trajectories: Option<usize>,
     /// Whether to add the information-gain policy to the comparison.
     pub info_gain: Option<bool>,
+}
+
+/// The SOLID sweep's histogram regulariser `epsilon` (paper 000 Eq. 2 asks only for
+/// `epsilon << 1`). A `model` written in RON without `epsilon` gets the library
+/// default `1e-10` instead.
+pub const SOLID_EPSILON: f64 = 1e-16;
+
+impl Default for SolidSweepConfig {
+    fn default() -> Self {
+        Self {
+            dataset: DatasetSource::default(),
+            model: HistogramParams {
+                epsilon: SOLID_EPSILON,
+                ..HistogramParams::default()
+            },
+            theta_id: None,
+            theta_loc: None,
+            sigma: None,
+            fixation: None,
+            trials: None,
+            seed: None,
+            max_contacts: None,
+            trajectories: None,
+            info_gain: None,
+        }
+    }
 }
 
 /// How the sensor is steered in one configuration of a sweep.

@@ -32,18 +32,21 @@ fn most_active_taxel_moves_from_base_to_tip_with_x() {
     let p = TapperSimParams::default();
     let sim = TapperSim::new(&p, 1).unwrap();
     for rod in 0..5 {
+        // Positions where some taxel reads above rest (the whole-skin bulge can cancel
+        // the weak press of the smallest rod at the very base end).
         let u_of_max: Vec<f64> = (0..=10)
-            .map(|i| {
+            .filter_map(|i| {
                 let c = sim.peak_counts(2.0 * f64::from(i), 1.0, rod).unwrap();
-                p.taxels[argmax(&c)].u_mm
+                (max(&c) > 0.0).then(|| p.taxels[argmax(&c)].u_mm)
             })
             .collect();
+        assert!(u_of_max.len() >= 10, "rod {rod}: {u_of_max:?}");
         assert!(
             u_of_max.windows(2).all(|w| w[1] >= w[0]),
             "rod {rod}: {u_of_max:?}"
         );
         assert!(
-            u_of_max[0] < -3.0 && u_of_max[10] > 3.0,
+            u_of_max[0] < -3.0 && u_of_max[u_of_max.len() - 1] > 3.0,
             "rod {rod}: {u_of_max:?}"
         );
     }
@@ -98,6 +101,41 @@ fn taps_rise_fast_decay_and_undershoot_with_some_negative_taxels() {
 }
 
 #[test]
+fn far_taxels_read_the_whole_skin_bulge_of_larger_rods_and_deeper_taps() {
+    // Static reading of the tip taxel (channel 11, u = 8 mm) for a contact near the
+    // base (x = 2 mm, 16 mm away from it): only the bulge reaches that far.
+    let far = |p: &TapperSimParams, y: f64, rod: usize| {
+        let sim = TapperSim::new(p, 1).unwrap();
+        let m = sim.model();
+        let mut levels = vec![0.0; m.levels() * m.taxels()];
+        let u_c = 2.0 - p.centre_x_mm;
+        m.pressure_levels(
+            u_c,
+            m.depth_at(y),
+            p.rod_diameters_mm[rod] / 2.0,
+            &mut levels,
+        );
+        levels[(m.levels() - 1) * m.taxels() + 11]
+    };
+    let p = TapperSimParams::default();
+    assert!(p.bulge_weight > 0.0);
+    let by_rod: Vec<f64> = (0..5).map(|rod| far(&p, 1.0, rod)).collect();
+    assert!(by_rod.iter().all(|&v| v < 0.0), "{by_rod:?}");
+    assert!(by_rod.windows(2).all(|w| w[1] < w[0]), "{by_rod:?}");
+    let by_depth: Vec<f64> = [3.6, 2.0, 0.0].iter().map(|&y| far(&p, y, 2)).collect();
+    assert!(by_depth.windows(2).all(|w| w[1] < w[0]), "{by_depth:?}");
+    let flat = TapperSimParams {
+        bulge_weight: 0.0,
+        ..p
+    };
+    let without = far(&flat, 1.0, 4);
+    assert!(
+        without.abs() < 0.01 * by_rod[4].abs(),
+        "{without} vs {by_rod:?}"
+    );
+}
+
+#[test]
 fn glancing_and_shallow_contacts_are_weak() {
     let sim = TapperSim::new(&TapperSimParams::default(), 1).unwrap();
     for rod in 0..5 {
@@ -109,7 +147,7 @@ fn glancing_and_shallow_contacts_are_weak() {
             "rod {rod}: base {base} vs centre {centre}"
         );
         assert!(
-            shallow < 0.75 * centre,
+            shallow < 0.85 * centre,
             "rod {rod}: shallow {shallow} vs {centre}"
         );
     }

@@ -38,6 +38,9 @@ pub struct TapperModel {
     table: Vec<f64>,
     /// Spacing of `table` in `b`, mm.
     table_step: f64,
+    /// Cross-pad pressure integrals `int p(b - s_W(v)) dv` on the same `b` grid (the
+    /// displaced volume that bulges the rest of the skin outwards).
+    volume_table: Vec<f64>,
     /// Fixed gain `g_k` times the overall scale (counts per unit pressure).
     gain: Vec<f64>,
     /// Fixed resting reading per taxel, counts.
@@ -105,6 +108,7 @@ impl TapperModel {
         let hv = 2.0 * half_w / (nv - 1) as f64;
         let d_s = p.saturation_depth_mm;
         let mut table = vec![0.0; 2 * TABLE_SIZE * columns];
+        let mut volume_table = vec![0.0; TABLE_SIZE];
         for t in 1..TABLE_SIZE {
             let b = t as f64 * table_step;
             for j in 0..nv {
@@ -116,6 +120,7 @@ impl TapperModel {
                 // Trapezoid weights at the pad edges.
                 let wv = if j == 0 || j == nv - 1 { 0.5 * hv } else { hv };
                 let pr = wv * pen / (1.0 + pen / d_s);
+                volume_table[t] += pr;
                 for (c, &vc) in col_v.iter().enumerate() {
                     table[2 * (t * columns + c)] += pr * gauss(v - vc, sc);
                     table[2 * (t * columns + c) + 1] += pr * gauss(v - vc, ss);
@@ -141,6 +146,7 @@ impl TapperModel {
             columns,
             table,
             table_step,
+            volume_table,
             gain: vec![1.0; k_n],
             baseline,
         };
@@ -207,6 +213,8 @@ impl TapperModel {
         let i_lo = (((u_c - radius - u0) / h).floor().max(0.0)) as usize;
         let i_hi = ((((u_c + radius - u0) / h).ceil()) as usize + 1).min(self.u.len());
         let last = (self.table.len() / (2 * c_n)) - 1;
+        let bulge = self.params.bulge_weight;
+        let mut volume = [0.0f64; 256];
         for i in i_lo..i_hi {
             let Some(drop) = rod_drop(radius, self.u[i] - u_c) else {
                 continue;
@@ -230,12 +238,23 @@ impl TapperModel {
                     &self.table[2 * t * c_n..2 * (t + 1) * c_n],
                     &self.table[2 * (t + 1) * c_n..2 * (t + 2) * c_n],
                 );
+                if bulge > 0.0 {
+                    let (vl, vh) = (self.volume_table[t], self.volume_table[t + 1]);
+                    volume[m] += h * (vl + f * (vh - vl));
+                }
                 let row = &mut out[m * k_n..(m + 1) * k_n];
                 for (k, o) in row.iter_mut().enumerate() {
                     let c = self.column[k];
                     let centre = lo[2 * c] + f * (hi[2 * c] - lo[2 * c]);
                     let surround = lo[2 * c + 1] + f * (hi[2 * c + 1] - lo[2 * c + 1]);
                     *o += fu[2 * k] * centre - fu[2 * k + 1] * surround;
+                }
+            }
+        }
+        if bulge > 0.0 {
+            for m in 0..m_n {
+                for o in &mut out[m * k_n..(m + 1) * k_n] {
+                    *o -= bulge * volume[m];
                 }
             }
         }

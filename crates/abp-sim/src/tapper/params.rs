@@ -61,6 +61,7 @@ pub fn default_taxels() -> Vec<TaxelSpec> {
 /// | `rf_sigma_mm` | 2.0 | receptive-field centre width `sigma_c` (~8 mm field) | > 0 |
 /// | `surround_sigma_mm` | 4.0 | outward-deformation surround width `sigma_s` | > `rf_sigma_mm` |
 /// | `surround_weight` | 0.1 | surround weight `eta` (negative readings) | `[0, (sigma_c/sigma_s)^2)` |
+/// | `bulge_weight` | 0.05 (`rl_1d`: 0) | weight `kappa` of the whole-skin outward bulge: every taxel reads `-kappa` times the contact's pressure integral | `[0, 2 pi (sigma_c^2 - eta sigma_s^2) / (L W))` |
 /// | `depth_at_y0_mm` | 6 | indentation at the closest point at `y = 0`, `D0` | > 0 |
 /// | `saturation_depth_mm` | 2.0 | foam saturation depth `d_s` | > 0 |
 /// | `grid_step_mm` | 0.05 | contact integration grid step (along `u`) | `(0, 1]` |
@@ -83,7 +84,7 @@ pub fn default_taxels() -> Vec<TaxelSpec> {
 /// | `onset_jitter_s` | 0.005 | sampling phase, uniform in `[0, onset_jitter)` | >= 0 |
 /// | `mount_jitter_mm` | 0.2 | s.d. of each rod's horizontal mounting offset, per session | >= 0 |
 /// | `mount_depth_jitter_mm` | 0.0 | s.d. of each rod's mounting offset in the tapping direction, per session | >= 0 |
-/// | `session_gain_drift` | 0.0 | s.d. of each taxel's log-sensitivity change from one session to the next | >= 0 |
+/// | `session_gain_drift` | 0.2 (`rl_1d`: 0.12) | s.d. of each taxel's log-sensitivity change from one session to the next | >= 0 |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TapperSimParams {
@@ -163,6 +164,9 @@ pub struct TapperSimParams {
     /// Spread of each taxel's log-sensitivity drift per session (foam and
     /// capacitance drift between collections), relative to the sensor's fixed gains.
     pub session_gain_drift: f64,
+    /// Weight of the whole-skin outward bulge: the material a contact displaces lifts
+    /// the skin off every taxel by `bulge_weight` times the contact's pressure integral.
+    pub bulge_weight: f64,
 }
 
 impl Default for TapperSimParams {
@@ -204,7 +208,8 @@ impl Default for TapperSimParams {
             onset_jitter_s: 0.005,
             mount_jitter_mm: 0.2,
             mount_depth_jitter_mm: 0.0,
-            session_gain_drift: 0.0,
+            session_gain_drift: 0.2,
+            bulge_weight: 0.05,
         }
     }
 }
@@ -232,7 +237,9 @@ impl TapperSimParams {
     /// the quieter 2-D defaults broke the RL sweep's check 2; and its taxels drift
     /// in sensitivity between the two collections (`session_gain_drift` 0.12), which
     /// makes its errors and the RL landscape closer to paper 001 Fig. 5
-    /// (docs/simulators.md, "Recalibration of the session drift").
+    /// (docs/simulators.md, "Recalibration of the session drift"). It has no
+    /// whole-skin bulge (`bulge_weight` 0): the RL sweep was calibrated before the
+    /// bulge was added to the 2-D defaults.
     pub fn rl_1d() -> Self {
         Self {
             x_range_mm: 16.0,
@@ -241,6 +248,7 @@ impl TapperSimParams {
             noise_counts: 0.6,
             tap_gain_jitter: 0.06,
             session_gain_drift: 0.12,
+            bulge_weight: 0.0,
             ..Self::default()
         }
     }
@@ -325,6 +333,24 @@ impl TapperSimParams {
                 format!(
                     "must lie in [0, (rf_sigma/surround_sigma)^2 = {max_eta}) so a broad press reads positive, got {}",
                     self.surround_weight
+                ),
+            ));
+        }
+        // A press over the whole L x W pad must still read positive on every taxel.
+        let pad_area = self.fingertip_length_mm * self.fingertip_width_mm;
+        let max_kappa = 2.0
+            * std::f64::consts::PI
+            * (self.rf_sigma_mm.powi(2) - self.surround_weight * self.surround_sigma_mm.powi(2))
+            / pad_area;
+        if !(self.bulge_weight.is_finite()
+            && self.bulge_weight >= 0.0
+            && self.bulge_weight < max_kappa)
+        {
+            return Err(invalid(
+                "bulge_weight",
+                format!(
+                    "must lie in [0, 2 pi (rf_sigma^2 - surround_weight surround_sigma^2) / (length width) = {max_kappa:.4}) so a press over the whole pad reads positive, got {}",
+                    self.bulge_weight
                 ),
             ));
         }
@@ -439,6 +465,13 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(field_of(&p), "surround_weight");
+        for kappa in [-0.01, 0.09, f64::NAN] {
+            let p = TapperSimParams {
+                bulge_weight: kappa,
+                ..Default::default()
+            };
+            assert_eq!(field_of(&p), "bulge_weight");
+        }
         let p = TapperSimParams {
             peak_counts: 250.0,
             ..Default::default()

@@ -304,14 +304,20 @@ mod tests {
 
     #[test]
     fn sessions_differ_in_mounting_and_sensitivity_only_when_asked() {
-        let still = TapperSimParams::default();
+        // Without the whole-skin bulge, whose growth with depth offsets the saturating
+        // peak of the largest rods, a closer rod always reads more.
+        let still = TapperSimParams {
+            session_gain_drift: 0.0,
+            bulge_weight: 0.0,
+            ..TapperSimParams::default()
+        };
         let mut a = TapperSim::new(&still, 7).unwrap();
         assert_eq!(a.mount_offset_mm()[1], 0.0);
         assert!(a.session_gains().iter().all(|&g| g == 1.0));
         let drifting = TapperSimParams {
             mount_depth_jitter_mm: 0.2,
             session_gain_drift: 0.1,
-            ..still
+            ..still.clone()
         };
         let mut b = TapperSim::new(&drifting, 7).unwrap();
         b.set_object(3).unwrap();
@@ -333,7 +339,7 @@ mod tests {
         // Same noise streams: a rod mounted closer (negative offset) reads more, farther less.
         let depth_only = TapperSimParams {
             mount_depth_jitter_mm: 0.2,
-            ..TapperSimParams::default()
+            ..still.clone()
         };
         let mut c = TapperSim::new(&depth_only, 7).unwrap();
         let at = Position::new(&[10.0, 1.0]).unwrap();
