@@ -92,8 +92,7 @@ pub(crate) fn run(args: DatasetArgs) -> anyhow::Result<()> {
                     abp_experiment::builtin_dir(&workspace_root().join("datasets"), &stem)
                 });
                 let start = std::time::Instant::now();
-                let dataset = recipe.build()?;
-                dataset.write(&dir, TapDtype::F32)?;
+                let dataset = recipe.build_into(&dir, TapDtype::F32)?;
                 println!(
                     "built {stem}: {} train + {} test contacts, {} joint classes -> {} ({:.1} s)",
                     dataset.train.len(),

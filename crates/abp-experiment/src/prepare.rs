@@ -20,16 +20,22 @@ pub fn builtin_dir(datasets_root: &Path, name: &str) -> PathBuf {
     datasets_root.join("build").join(name)
 }
 
-/// Resolves a dataset source to a folder, building an embedded recipe when its folder is missing.
+/// Resolves a dataset source to a folder, building an embedded recipe when its folder
+/// is missing or was built from a different recipe (its `recipe.ron` record differs,
+/// for example after an update of the embedded recipe).
 pub fn resolve_dataset(source: &DatasetSource, datasets_root: &Path) -> Result<PathBuf> {
     match source {
         DatasetSource::Dir(dir) => Ok(dir.clone()),
         DatasetSource::Builtin(name) => {
             let dir = builtin_dir(datasets_root, name);
-            if !dir.join(abp_data::MANIFEST_FILE).exists() {
-                let recipe = Recipe::builtin(name)?;
-                tracing::info!(dataset = %name, dir = %dir.display(), "building dataset from its embedded recipe");
-                recipe.build()?.write(&dir, TapDtype::F32)?;
+            let recipe = Recipe::builtin(name)?;
+            if !recipe.is_built_in(&dir) {
+                if dir.join(abp_data::MANIFEST_FILE).exists() {
+                    tracing::info!(dataset = %name, dir = %dir.display(), "rebuilding dataset: it was built from another recipe");
+                } else {
+                    tracing::info!(dataset = %name, dir = %dir.display(), "building dataset from its embedded recipe");
+                }
+                recipe.build_into(&dir, TapDtype::F32)?;
             }
             Ok(dir)
         }

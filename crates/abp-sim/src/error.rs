@@ -37,6 +37,15 @@ pub enum SimError {
         #[source]
         source: std::io::Error,
     },
+    /// The recipe record of a built dataset could not be written or replaced.
+    #[error("writing recipe record `{path}`: {source}")]
+    RecipeWrite {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
     /// No built-in recipe has this name.
     #[error("no built-in recipe `{name}` (known: {known})")]
     UnknownRecipe {

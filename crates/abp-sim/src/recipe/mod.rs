@@ -3,6 +3,9 @@
 
 mod build;
 mod builtin;
+mod stamp;
+
+pub use stamp::RECIPE_FILE;
 
 use std::path::Path;
 

@@ -1,0 +1,74 @@
+//! The recipe a dataset folder was built from, recorded beside its manifest
+//! (`recipe.ron`), so that a folder built from an older recipe is noticed and
+//! rebuilt instead of replayed stale.
+
+use std::path::Path;
+
+use abp_data::{Dataset, MANIFEST_FILE, TapDtype};
+
+use super::Recipe;
+use crate::{Result, SimError};
+
+/// File name of the recorded recipe inside a dataset folder.
+pub const RECIPE_FILE: &str = "recipe.ron";
+
+impl Recipe {
+    /// Builds the dataset, writes it to `dir` (atomically, see [`Dataset::write`])
+    /// and records this recipe beside it as [`RECIPE_FILE`].
+    ///
+    /// The recipe is written last, so a build that stops part-way leaves a folder
+    /// that [`Recipe::is_built_in`] rejects.
+    pub fn build_into(&self, dir: &Path, dtype: TapDtype) -> Result<Dataset> {
+        let path = dir.join(RECIPE_FILE);
+        if path.exists() {
+            std::fs::remove_file(&path).map_err(|source| SimError::RecipeWrite {
+                path: path.clone(),
+                source,
+            })?;
+        }
+        let dataset = self.build()?;
+        dataset.write(dir, dtype)?;
+        let tmp = dir.join(format!(".{RECIPE_FILE}.tmp"));
+        std::fs::write(&tmp, self.to_ron())
+            .and_then(|()| std::fs::rename(&tmp, &path))
+            .map_err(|source| SimError::RecipeWrite { path, source })?;
+        Ok(dataset)
+    }
+
+    /// Whether `dir` holds a dataset built from exactly this recipe (its manifest
+    /// and a [`RECIPE_FILE`] equal to this recipe's RON).
+    pub fn is_built_in(&self, dir: &Path) -> bool {
+        dir.join(MANIFEST_FILE).is_file()
+            && std::fs::read_to_string(dir.join(RECIPE_FILE)).is_ok_and(|t| t == self.to_ron())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small() -> Recipe {
+        let mut r = Recipe::builtin("hand-6").unwrap();
+        r.seed = 5;
+        r
+    }
+
+    #[test]
+    fn a_build_records_its_recipe_and_a_changed_recipe_is_not_built() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("hand");
+        let r = small();
+        assert!(!r.is_built_in(&dir));
+        r.build_into(&dir, TapDtype::F32).unwrap();
+        assert!(r.is_built_in(&dir));
+        let mut changed = r.clone();
+        changed.seed = 6;
+        assert!(!changed.is_built_in(&dir));
+        // Rebuilding from the changed recipe replaces the data and the record.
+        changed.build_into(&dir, TapDtype::F32).unwrap();
+        assert!(changed.is_built_in(&dir) && !r.is_built_in(&dir));
+        // A folder without the record (built by an older abp) is not trusted.
+        std::fs::remove_file(dir.join(RECIPE_FILE)).unwrap();
+        assert!(!changed.is_built_in(&dir));
+    }
+}
