@@ -14,9 +14,9 @@ pub const DEFAULT_BINS: usize = 100;
 /// training samples per class and channel of the SOLID data set (10 taps x 50 samples),
 /// an empty bin costs `log(2e-13) ~ -29` against `log(1/500) ~ -6.2` for a bin seen once.
 /// Eq. (2) averages over `N_samples x N_channels` values, so this penalty sets how fast a
-/// belief sharpens; on the simulated SOLID data `1e-10` gives the paper's active decision
-/// times (about 2 contacts at `theta_id = 0.5`, 7 at 0.9), `1e-3` about half that speed
-/// (figures in `docs/simulators.md`).
+/// belief sharpens: on the simulated SOLID data `1e-3` decides about half as fast as
+/// `1e-10`, and the SOLID sweep of `abp-experiment` uses `1e-16` (`log ~ -43`), the value
+/// its simulated data set was calibrated with (figures in `docs/simulators.md`).
 pub const DEFAULT_EPSILON: f64 = 1e-10;
 
 /// How the bin edges of each channel are chosen from the training split.
