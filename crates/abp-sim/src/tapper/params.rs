@@ -222,6 +222,18 @@ fn positive(field: &str, v: f64) -> Result<()> {
     }
 }
 
+/// `v` in `[0, max)`; the error names the bound (`bound` = `max`) and why it holds.
+fn below(field: &str, v: f64, max: f64, bound: &str, why: &str) -> Result<()> {
+    if v.is_finite() && v >= 0.0 && v < max {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            format!("must lie in [0, {bound} = {max:.4}) so {why}, got {v}"),
+        ))
+    }
+}
+
 fn non_negative(field: &str, v: f64) -> Result<()> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
@@ -324,36 +336,26 @@ impl TapperSimParams {
             ));
         }
         let max_eta = (self.rf_sigma_mm / self.surround_sigma_mm).powi(2);
-        if !(self.surround_weight.is_finite()
-            && self.surround_weight >= 0.0
-            && self.surround_weight < max_eta)
-        {
-            return Err(invalid(
-                "surround_weight",
-                format!(
-                    "must lie in [0, (rf_sigma/surround_sigma)^2 = {max_eta}) so a broad press reads positive, got {}",
-                    self.surround_weight
-                ),
-            ));
-        }
+        below(
+            "surround_weight",
+            self.surround_weight,
+            max_eta,
+            "(rf_sigma/surround_sigma)^2",
+            "a broad press reads positive",
+        )?;
         // A press over the whole L x W pad must still read positive on every taxel.
         let pad_area = self.fingertip_length_mm * self.fingertip_width_mm;
         let max_kappa = 2.0
             * std::f64::consts::PI
             * (self.rf_sigma_mm.powi(2) - self.surround_weight * self.surround_sigma_mm.powi(2))
             / pad_area;
-        if !(self.bulge_weight.is_finite()
-            && self.bulge_weight >= 0.0
-            && self.bulge_weight < max_kappa)
-        {
-            return Err(invalid(
-                "bulge_weight",
-                format!(
-                    "must lie in [0, 2 pi (rf_sigma^2 - surround_weight surround_sigma^2) / (length width) = {max_kappa:.4}) so a press over the whole pad reads positive, got {}",
-                    self.bulge_weight
-                ),
-            ));
-        }
+        below(
+            "bulge_weight",
+            self.bulge_weight,
+            max_kappa,
+            "2 pi (rf_sigma^2 - surround_weight surround_sigma^2) / (length width)",
+            "a press over the whole pad reads positive",
+        )?;
         positive("depth_at_y0_mm", self.depth_at_y0_mm)?;
         positive("saturation_depth_mm", self.saturation_depth_mm)?;
         positive("grid_step_mm", self.grid_step_mm)?;
