@@ -96,3 +96,34 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
         seconds: start.elapsed().as_secs_f64(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_built_in_data_set_is_rebuilt_when_its_recipe_record_differs() {
+        let root = tempfile::tempdir().unwrap();
+        let source = DatasetSource::Builtin("hand-6".into());
+        let dir = resolve_dataset(&source, root.path()).unwrap();
+        let record = dir.join(abp_sim::RECIPE_FILE);
+        let built = std::fs::read_to_string(&record).unwrap();
+        let checksum = abp_data::checksum(&dir).unwrap();
+        // A folder built from another recipe (here: a record edited by hand) is rebuilt.
+        std::fs::write(&record, "(stale)").unwrap();
+        assert_eq!(resolve_dataset(&source, root.path()).unwrap(), dir);
+        assert_eq!(std::fs::read_to_string(&record).unwrap(), built);
+        assert_eq!(abp_data::checksum(&dir).unwrap(), checksum);
+        // An up-to-date folder is left alone.
+        let modified = std::fs::metadata(dir.join(abp_data::MANIFEST_FILE))
+            .unwrap()
+            .modified()
+            .unwrap();
+        resolve_dataset(&source, root.path()).unwrap();
+        let again = std::fs::metadata(dir.join(abp_data::MANIFEST_FILE))
+            .unwrap()
+            .modified()
+            .unwrap();
+        assert_eq!(modified, again);
+    }
+}
