@@ -39,7 +39,7 @@ fn missing(name: &str, what: &str) -> Check {
 }
 
 /// Interpolates `err(taps)` along a curve of `(mean taps, error)` points, sorted by taps.
-fn interpolate(curve: &[(f64, f64)], x: f64) -> Option<f64> {
+pub(super) fn interpolate(curve: &[(f64, f64)], x: f64) -> Option<f64> {
     curve
         .windows(2)
         .find(|w| w[0].0 <= x && x <= w[1].0)

@@ -4,6 +4,7 @@
 
 mod checks;
 mod figures;
+mod paper;
 
 pub use checks::solid_checks;
 
@@ -264,6 +265,10 @@ pub fn finalize(
     report.heading("Figures");
     for (file, caption) in &figures {
         report.figure(file, caption);
+    }
+    if let Some((header, rows)) = paper::paper_table(space, results) {
+        report.heading("Acuity at 5 contacts beside paper 000 Sec. V (informative, not a check)");
+        report.table(&header, &rows);
     }
     report.heading("Summary");
     let (header, rows) = summary_table(space, results);
