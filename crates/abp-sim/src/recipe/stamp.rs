@@ -16,18 +16,14 @@ impl Recipe {
     /// Builds the dataset, writes it to `dir` (atomically, see [`Dataset::write`])
     /// and records this recipe beside it as [`RECIPE_FILE`].
     ///
-    /// The recipe is written last, so a build that stops part-way leaves a folder
-    /// that [`Recipe::is_built_in`] rejects.
+    /// The data replace the whole folder (the old record goes with the old data),
+    /// and the record is written last: a build that fails before the swap leaves
+    /// the old data with their own record, one that stops after it leaves new data
+    /// without a record, which [`Recipe::is_built_in`] rejects.
     pub fn build_into(&self, dir: &Path, dtype: TapDtype) -> Result<Dataset> {
-        let path = dir.join(RECIPE_FILE);
-        if path.exists() {
-            std::fs::remove_file(&path).map_err(|source| SimError::RecipeWrite {
-                path: path.clone(),
-                source,
-            })?;
-        }
         let dataset = self.build()?;
         dataset.write(dir, dtype)?;
+        let path = dir.join(RECIPE_FILE);
         let tmp = dir.join(format!(".{RECIPE_FILE}.tmp"));
         std::fs::write(&tmp, self.to_ron())
             .and_then(|()| std::fs::rename(&tmp, &path))

@@ -7,6 +7,7 @@ use rand::RngExt;
 use rand_distr::StandardNormal;
 
 use super::TapperSimParams;
+use super::params::MAX_DEPTH_LEVELS;
 use crate::Result;
 
 /// Seed-stream key of the fixed per-taxel gains and baselines (the sensor's identity).
@@ -214,7 +215,7 @@ impl TapperModel {
         let i_hi = ((((u_c + radius - u0) / h).ceil()) as usize + 1).min(self.u.len());
         let last = (self.table.len() / (2 * c_n)) - 1;
         let bulge = self.params.bulge_weight;
-        let mut volume = [0.0f64; 256];
+        let mut volume = [0.0f64; MAX_DEPTH_LEVELS];
         for i in i_lo..i_hi {
             let Some(drop) = rod_drop(radius, self.u[i] - u_c) else {
                 continue;

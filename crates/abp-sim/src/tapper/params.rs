@@ -39,6 +39,9 @@ pub fn default_taxels() -> Vec<TaxelSpec> {
     t
 }
 
+/// Largest `depth_levels`: the indentation levels of one tap fit a fixed-size buffer.
+pub(crate) const MAX_DEPTH_LEVELS: usize = 256;
+
 /// Parameters of [`TapperSim`](crate::TapperSim): workspace, rods, fingertip
 /// geometry, contact mechanics, tap dynamics, read-out and noise.
 ///
@@ -369,10 +372,13 @@ impl TapperSimParams {
         positive("tap_speed_mm_s", self.tap_speed_mm_s)?;
         non_negative("bottom_time_s", self.bottom_time_s)?;
         non_negative("hold_s", self.hold_s)?;
-        if !(2..=256).contains(&self.depth_levels) {
+        if !(2..=MAX_DEPTH_LEVELS).contains(&self.depth_levels) {
             return Err(invalid(
                 "depth_levels",
-                format!("must lie in 2..=256, got {}", self.depth_levels),
+                format!(
+                    "must lie in 2..={MAX_DEPTH_LEVELS}, got {}",
+                    self.depth_levels
+                ),
             ));
         }
         positive("sensor_time_constant_s", self.sensor_time_constant_s)?;
