@@ -90,6 +90,12 @@ pub(crate) struct SweepArgs {
     /// Also run the information-gain policy.
     #[arg(long)]
     pub(crate) info_gain: bool,
+    /// Simulated recordings to judge the findings over: the built-in data set rebuilt from this many recipe seeds (the shipped seed, then 1, 2, ...; cached under datasets/build/NAME@seed-S).
+    #[arg(long, default_value_t = 1)]
+    pub(crate) recordings: usize,
+    /// Run seeds per recording (the config's seed, then the next ones).
+    #[arg(long, default_value_t = 1)]
+    pub(crate) repeats: usize,
     #[command(flatten)]
     pub(crate) model: ModelArgs,
 }

@@ -7,6 +7,7 @@ mod cli;
 mod dataset;
 mod likelihood;
 mod progress;
+mod repeats;
 mod sweep;
 
 use clap::Parser;

@@ -16,7 +16,7 @@ use crate::progress::Progress;
 use crate::{git_revision, workspace_root};
 
 /// The sweep a command line asks for (before flag overrides) and its output name.
-fn load(args: &SweepArgs) -> anyhow::Result<(SweepFile, String)> {
+pub(crate) fn load(args: &SweepArgs) -> anyhow::Result<(SweepFile, String)> {
     Ok(match args.config.as_deref() {
         None => (
             SweepFile::Solid(SolidSweepConfig::default()),
@@ -39,7 +39,10 @@ fn load(args: &SweepArgs) -> anyhow::Result<(SweepFile, String)> {
 }
 
 /// Applies the flags that mean something for the RL sweep; refuses the others.
-fn rl_config(args: &SweepArgs, mut config: RlSweepConfig) -> anyhow::Result<RlSweepConfig> {
+pub(crate) fn rl_config(
+    args: &SweepArgs,
+    mut config: RlSweepConfig,
+) -> anyhow::Result<RlSweepConfig> {
     for (flag, set) in [
         ("--theta-loc", args.theta_loc.is_some()),
         ("--sigma", args.sigma.is_some()),
@@ -72,7 +75,7 @@ fn rl_config(args: &SweepArgs, mut config: RlSweepConfig) -> anyhow::Result<RlSw
 }
 
 /// Where and how a sweep named `name` runs, from the flags (default output `results/<name>`).
-fn sweep_options(args: &SweepArgs, name: &str, shard: Option<Shard>) -> SweepOptions {
+pub(crate) fn sweep_options(args: &SweepArgs, name: &str, shard: Option<Shard>) -> SweepOptions {
     SweepOptions {
         out: args
             .out
@@ -109,7 +112,10 @@ fn run_rl(args: &SweepArgs, config: RlSweepConfig, name: &str) -> anyhow::Result
 }
 
 /// Applies the flags that mean something for the hand sweep; refuses the others.
-fn hand_config(args: &SweepArgs, mut config: HandSweepConfig) -> anyhow::Result<HandSweepConfig> {
+pub(crate) fn hand_config(
+    args: &SweepArgs,
+    mut config: HandSweepConfig,
+) -> anyhow::Result<HandSweepConfig> {
     for (flag, set) in [
         ("--theta-loc", args.theta_loc.is_some()),
         ("--sigma", args.sigma.is_some()),
@@ -159,7 +165,7 @@ fn run_hand(args: &SweepArgs, config: HandSweepConfig, name: &str) -> anyhow::Re
     Ok(())
 }
 
-fn solid_config(
+pub(crate) fn solid_config(
     args: &SweepArgs,
     mut config: SolidSweepConfig,
     name: String,
@@ -199,6 +205,13 @@ pub(crate) fn run(args: SweepArgs) -> anyhow::Result<()> {
         );
         print!("{}", checks_text(&outcome.checks));
         return Ok(());
+    }
+    let plan = abp_experiment::evidence::RepeatPlan {
+        recordings: args.recordings,
+        repeats: args.repeats,
+    };
+    if !plan.is_single() {
+        return crate::repeats::run(&args, plan);
     }
     let (config, name) = match load(&args)? {
         (SweepFile::Solid(c), name) => solid_config(&args, c, name)?,

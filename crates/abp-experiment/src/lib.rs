@@ -5,6 +5,8 @@ pub mod dataset_report;
 mod environment;
 mod episode;
 mod error;
+pub mod evidence;
+pub mod evidence_stats;
 pub mod figures;
 pub mod hand;
 mod held_out;

@@ -15,6 +15,8 @@
 use super::montecarlo::{HandBlock, HandEnvironmentKind, HandStats};
 use super::policy::HandPolicy;
 use super::sweep::HandResults;
+use crate::evidence::Effect;
+use crate::evidence_stats::RunEffect;
 use crate::report::Check;
 
 fn pct(v: f64) -> String {
@@ -257,4 +259,78 @@ mod tests {
         assert!(interpolate(&c, 0.5).is_none());
         assert!(interpolate(&c, 3.5).is_none());
     }
+}
+
+/// The effect sizes behind [`hand_checks`] on one run (finding numbers are the
+/// positions in its check table): error gaps in percentage points.
+pub(crate) fn hand_effects(results: &HandResults) -> Vec<Effect> {
+    let mut out = Vec::new();
+    let mut finding = 0;
+    let mut push = |finding: usize, name: String, bar: &str, value: f64, se: Option<f64>| {
+        out.push(Effect {
+            finding,
+            name,
+            bar: bar.into(),
+            run: RunEffect { value, se },
+        });
+    };
+    for env in [HandEnvironmentKind::Simulated, HandEnvironmentKind::Live] {
+        let e = env.name();
+        let random = results.block(env, HandPolicy::Random);
+        let im = results.block(env, HandPolicy::Intrinsic);
+        let ig = results.block(env, HandPolicy::InfoGain);
+        match (random, im) {
+            (Some(r), Some(i)) => {
+                let pairs = shared(r, i);
+                finding += 1;
+                if !pairs.is_empty() {
+                    let gap = pairs
+                        .iter()
+                        .map(|(_, r, i)| r.error.mean() - i.error.mean())
+                        .sum::<f64>()
+                        / pairs.len() as f64;
+                    push(
+                        finding,
+                        format!("{e}: mean error gap random - intrinsic over thresholds (points)"),
+                        "not below 0 beyond 2 SE at any threshold",
+                        100.0 * gap,
+                        None,
+                    );
+                }
+                finding += 1;
+                if let Some(&(_, r, i)) = pairs.last() {
+                    push(
+                        finding,
+                        format!(
+                            "{e}: error gap random - intrinsic at the highest threshold (points)"
+                        ),
+                        "> 2 SE",
+                        100.0 * (r.error.mean() - i.error.mean()),
+                        Some(100.0 * tol(r, i) / 2.0),
+                    );
+                }
+            }
+            _ => finding += 1,
+        }
+        finding += 1;
+        if let (Some(i), Some(g)) = (im, ig) {
+            let im_curve = curve(i);
+            let diffs: Vec<f64> = curve(g)
+                .iter()
+                .filter_map(|&(c, e, _)| interpolate(&im_curve, c).map(|(e_im, _)| e - e_im))
+                .collect();
+            if !diffs.is_empty() {
+                push(
+                    finding,
+                    format!(
+                        "{e}: mean error difference info gain - intrinsic at equal contacts (points)"
+                    ),
+                    "not above 0 beyond 2 SE anywhere",
+                    100.0 * diffs.iter().sum::<f64>() / diffs.len() as f64,
+                    None,
+                );
+            }
+        }
+    }
+    out
 }

@@ -56,6 +56,7 @@ mod model;
 mod montecarlo;
 mod policy;
 mod predictor;
+mod repeats;
 mod sweep;
 mod tables;
 
@@ -74,6 +75,7 @@ pub use montecarlo::{
 };
 pub use policy::{HandPolicy, PolicyFactory};
 pub use predictor::{build_predictor, resimulate};
+pub use repeats::run_hand_repeats;
 pub use sweep::{
     HandManifest, HandOutcome, HandResults, HandTimings, PreparedHand, hand_predictor, hand_setup,
     prepare_hand, run_hand_sweep,

@@ -11,10 +11,10 @@ use abp_core::derive_seed;
 use serde::{Deserialize, Serialize};
 
 use super::arms::ArmSet;
-use crate::Result;
 use crate::config::Steering;
 use crate::montecarlo::{MonteCarloParams, OutcomeStats, ReplaySetup, run_steering_observed};
 use crate::observer::SweepObserver;
+use crate::{MeanSe, Result};
 
 /// Seed-path key of the brute-force streams (kept apart from the learning streams,
 /// so the map is an independent estimate of the arm means).
@@ -90,6 +90,127 @@ impl BruteForceMap {
             fixation_irrelevant,
         }
     }
+}
+
+/// `a - b` of two accumulators over nested samples (`b`'s values are among `a`'s).
+fn minus(a: &MeanSe, b: &MeanSe) -> MeanSe {
+    MeanSe {
+        n: a.n.saturating_sub(b.n),
+        sum: a.sum - b.sum,
+        sum_sq: (a.sum_sq - b.sum_sq).max(0.0),
+    }
+}
+
+impl BruteForceMap {
+    /// The map of the episodes of `self` that are not in `part` (a map of the
+    /// first episodes of the same streams, as [`run_brute_force_half`] gives).
+    pub fn without(&self, part: &BruteForceMap) -> Result<BruteForceMap> {
+        if part.cells.len() != self.cells.len() || part.episodes > self.episodes {
+            return Err(crate::ExperimentError::AxesMismatch {
+                what: "split-half brute-force map".into(),
+                expected: self.cells.len(),
+                found: part.cells.len(),
+            });
+        }
+        let cells = self
+            .cells
+            .iter()
+            .zip(&part.cells)
+            .map(|(a, b)| OutcomeStats {
+                taps: minus(&a.taps, &b.taps),
+                err_loc: a
+                    .err_loc
+                    .iter()
+                    .zip(&b.err_loc)
+                    .map(|(x, y)| minus(x, y))
+                    .collect(),
+                err_id: minus(&a.err_id, &b.err_id),
+                capped: a.capped.saturating_sub(b.capped),
+            })
+            .collect();
+        Ok(BruteForceMap {
+            arms: self.arms.clone(),
+            episodes: self.episodes - part.episodes,
+            cells,
+        })
+    }
+}
+
+/// The brute-force optimum chosen on one half of the episodes and scored on the other.
+///
+/// The optimum of the full map is the largest of 208 noisy means, so its reward
+/// is biased upwards (towards 0). Choosing the arm on half A and reading its
+/// reward on half B (and the other way round, averaged) removes that bias: the
+/// held-out reward is an unbiased estimate of the chosen arm's true reward, which
+/// is at most the true optimum's, so the truth lies between the two.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldOutOptimum {
+    /// `alpha / beta`.
+    pub ratio: f64,
+    /// Mean reward of the full map's optimum on the full map (biased upwards).
+    pub in_sample: f64,
+    /// Mean over the two halves of the reward of the arm chosen on the other half.
+    pub held_out: f64,
+}
+
+impl HeldOutOptimum {
+    /// Size of the correction, `in_sample - held_out` (reward units; >= 0 up to noise).
+    pub fn correction(&self) -> f64 {
+        self.in_sample - self.held_out
+    }
+}
+
+/// The split-half optimum of `full` for `ratio`, with `half` the map of its first
+/// half of the episodes.
+pub fn held_out_optimum(
+    full: &BruteForceMap,
+    half: &BruteForceMap,
+    ratio: f64,
+) -> Result<HeldOutOptimum> {
+    let other = full.without(half)?;
+    let score = |choose: &BruteForceMap, score: &BruteForceMap| {
+        score.arm_means(ratio)[choose.optimum(ratio).arm]
+    };
+    Ok(HeldOutOptimum {
+        ratio,
+        in_sample: full.optimum(ratio).reward,
+        held_out: 0.5 * (score(half, &other) + score(&other, half)),
+    })
+}
+
+/// The brute-force map of the first `episodes / 2` episodes of [`run_brute_force`]'s
+/// streams (episode `k` draws the same numbers in both), without the fixed-arm run.
+pub fn run_brute_force_half(
+    setup: &ReplaySetup,
+    arms: &ArmSet,
+    params: &BruteForceParams,
+) -> Result<BruteForceMap> {
+    let steering = Steering::Fixation {
+        theta_loc: 0.0,
+        sigma: 0.0,
+    };
+    let n_fix = arms.fixation().len();
+    let episodes = params.episodes / 2;
+    let mut cells = vec![OutcomeStats::default(); arms.len()];
+    for (x, &fix) in arms.fixation().iter().enumerate() {
+        let mc = MonteCarloParams {
+            theta_id: arms.theta_id().to_vec(),
+            fixation: vec![fix],
+            trials: episodes,
+            seed: derive_seed(params.seed, &[BRUTE_KEY]),
+            max_contacts: params.max_contacts,
+            trajectories: 0,
+        };
+        let result = run_steering_observed(setup, &steering, &mc, &crate::Silent)?;
+        for (d, stats) in result.overall.into_iter().enumerate() {
+            cells[d * n_fix + x] = stats;
+        }
+    }
+    Ok(BruteForceMap {
+        arms: arms.clone(),
+        episodes,
+        cells,
+    })
 }
 
 /// Decision times and trajectories of one fixed arm (paper 001 Fig. 4).

@@ -6,7 +6,9 @@
 //! 2. The optimal threshold and the optimal decision time fall as `alpha / beta` grows.
 //! 3. With the risk sweep's learner (paper: optimistic greedy), the mean reward
 //!    of the final window is within 5 % of the brute-force optimum for at
-//!    least 90 % of the `alpha / beta` values (Fig. 7C).
+//!    least 90 % of the `alpha / beta` values (Fig. 7C). The optimum is chosen
+//!    on half of the brute-force episodes and scored on the other half (the
+//!    best of 208 noisy means is biased upwards); checks 3 and 4 compare with it.
 //! 4. At least one learner other than optimistic greedy reaches that accuracy
 //!    with at most half of optimistic greedy's cumulative regret, at every
 //!    comparison ratio.
@@ -17,8 +19,12 @@ use abp_bandit::LearnerSpec;
 use abp_core::ClassSpace;
 
 use super::RlResults;
-use super::aggregate::{block_stats, learner_labels, near_optimum};
+use super::aggregate::{
+    block_stats, learner_labels, near_optimum, optimum_correction, reference_reward, within_share,
+};
 use super::config::ResolvedRlSweep;
+use crate::evidence::Effect;
+use crate::evidence_stats::RunEffect;
 use crate::report::Check;
 
 fn check(name: &str, pass: bool, detail: String) -> Check {
@@ -92,35 +98,31 @@ pub fn rl_checks(space: &ClassSpace, config: &ResolvedRlSweep, results: &RlResul
         )),
     }
 
-    // 3.
+    // 3. Against the optimum chosen on half of the brute-force episodes and scored
+    // on the other half (the full map's best of 208 noisy means is biased upwards).
     let window = config.final_window;
     let learner = config.risk_sweep.learners[0].name();
-    let mut near = 0;
-    let mut worst: Option<(f64, f64, f64)> = None;
-    for b in &results.risk_sweep {
-        let st = block_stats(b, map);
-        let o = map.optimum(b.ratio);
-        let learned = st.reward.mean();
-        if near_optimum(learned, o.reward) {
-            near += 1;
-        }
-        let gap = (learned - o.reward).abs() / o.reward.abs().max(1e-12);
-        if worst.is_none_or(|w| gap > w.0) {
-            worst = Some((gap, b.ratio, learned));
-        }
-    }
+    let share3 = within_share(results);
     let n = results.risk_sweep.len();
-    let share = near as f64 / n.max(1) as f64;
+    let correction = optimum_correction(results);
     checks.push(check(
         &format!("3. {learner}: final {window}-trial mean reward within 5 % of the brute-force optimum for >= 90 % of alpha/beta values"),
-        n > 0 && share >= 0.9,
+        n > 0 && share3.held_out >= 0.9,
         format!(
-            "{near} of {n} ratios ({:.0} %), {} repeats x {} trials each; worst relative gap {}",
-            100.0 * share,
+            "{} of {n} ratios ({:.0} %) against the optimum chosen on half of the brute-force episodes and scored on the other half; \
+             {} of {n} ({:.0} %) against the full map's in-sample optimum{}; {} repeats x {} trials each; worst relative gap {}",
+            share3.near_held_out,
+            100.0 * share3.held_out,
+            share3.near_in_sample,
+            100.0 * share3.in_sample,
+            correction.map_or(String::new(), |(c, rel)| format!(
+                " (split-half correction of the optimum reward: mean {c:.4}, {:.2} % of |optimum|)",
+                100.0 * rel
+            )),
             config.risk_sweep.repeats,
             config.risk_sweep.trials,
-            worst.map_or("n/a".into(), |(g, r, l)| {
-                format!("{:.1} % at alpha/beta {r:.3} (learnt {l:.3} vs optimum {:.3})", 100.0 * g, map.optimum(r).reward)
+            share3.worst.map_or("n/a".into(), |(g, r, l, o)| {
+                format!("{:.1} % at alpha/beta {r:.3} (learnt {l:.3} vs optimum {o:.3})", 100.0 * g)
             })
         ),
     ));
@@ -158,14 +160,14 @@ pub fn rl_checks(space: &ClassSpace, config: &ResolvedRlSweep, results: &RlResul
                 let mut parts = Vec::new();
                 for (j, &ratio) in cmp.ratios.iter().enumerate() {
                     let st = stats(k, j);
-                    let o = map.optimum(ratio);
+                    let reference = reference_reward(results, ratio);
                     let regret = st.final_regret().mean();
-                    let ok = near_optimum(st.reward.mean(), o.reward) && regret <= 0.5 * greedy[j];
+                    let ok = near_optimum(st.reward.mean(), reference) && regret <= 0.5 * greedy[j];
                     all &= ok;
                     parts.push(format!(
                         "{ratio}: regret {regret:.0} ({:.0} % of greedy){}",
                         100.0 * regret / greedy[j].max(1e-12),
-                        if near_optimum(st.reward.mean(), o.reward) {
+                        if near_optimum(st.reward.mean(), reference) {
                             ""
                         } else {
                             ", not within 5 %"
@@ -228,4 +230,111 @@ pub fn rl_checks(space: &ClassSpace, config: &ResolvedRlSweep, results: &RlResul
         ),
     ));
     checks
+}
+
+/// The effect sizes of findings 3-6 on one run (finding numbers as in [`rl_checks`]).
+pub(crate) fn rl_effects(
+    space: &ClassSpace,
+    config: &ResolvedRlSweep,
+    results: &RlResults,
+) -> Vec<Effect> {
+    let mut out = Vec::new();
+    let mut push = |finding: usize, name: &str, bar: &str, value: f64, se: Option<f64>| {
+        out.push(Effect {
+            finding,
+            name: name.into(),
+            bar: bar.into(),
+            run: RunEffect { value, se },
+        });
+    };
+    let n = results.risk_sweep.len();
+    if n > 0 {
+        let share = within_share(results);
+        // Within one run the ratios are the sample: binomial SE over them.
+        let se = |p: f64| Some((p * (1.0 - p) / n as f64).sqrt());
+        push(
+            3,
+            "share of alpha/beta within 5 % of the split-half optimum",
+            ">= 0.9",
+            share.held_out,
+            se(share.held_out),
+        );
+        push(
+            3,
+            "share within 5 % of the in-sample optimum (biased)",
+            ">= 0.9",
+            share.in_sample,
+            se(share.in_sample),
+        );
+        if let Some((_, rel)) = optimum_correction(results) {
+            push(
+                3,
+                "split-half correction of the optimum reward (% of |optimum|)",
+                "informative",
+                100.0 * rel,
+                None,
+            );
+        }
+    }
+    // 4: the best learner other than optimistic greedy, by its worst regret share.
+    let cmp = &config.comparison;
+    let map = &results.brute_force.map;
+    let n_r = cmp.ratios.len();
+    if let Some(g) = cmp
+        .learners
+        .iter()
+        .position(|s| matches!(s, LearnerSpec::OptimisticGreedy(_)))
+        && results.comparison.len() == cmp.learners.len() * n_r
+    {
+        let stats = |k: usize, j: usize| block_stats(&results.comparison[k * n_r + j], map);
+        let worst_share = |k: usize| {
+            (0..n_r)
+                .map(|j| {
+                    stats(k, j).final_regret().mean() / stats(g, j).final_regret().mean().max(1e-12)
+                })
+                .fold(0.0, f64::max)
+        };
+        if let Some(best) = (0..cmp.learners.len())
+            .filter(|&k| k != g)
+            .map(worst_share)
+            .min_by(f64::total_cmp)
+        {
+            push(
+                4,
+                "best other learner: largest regret / optimistic greedy's over the ratios",
+                "<= 0.5",
+                best,
+                None,
+            );
+        }
+    }
+    let (_, skew) = results.brute_force.fixed.moments();
+    push(
+        5,
+        "skewness of the fixed arm's decision times",
+        "> 0",
+        skew,
+        None,
+    );
+    let axis = &space.location().axes()[0];
+    let fixed = &results.brute_force.fixed;
+    let fix_class = axis.class_of(fixed.fixation);
+    let moved: Vec<&Vec<usize>> = fixed.trajectories.iter().filter(|t| t.len() >= 3).collect();
+    if !moved.is_empty() {
+        let reached = moved
+            .iter()
+            .filter(|t| {
+                let last = *t.last().unwrap_or(&usize::MAX);
+                fix_class.is_some_and(|c| last.abs_diff(c) <= 1)
+            })
+            .count();
+        push(
+            6,
+            "share of trajectories ending within one class of x_fix",
+            ">= 0.9",
+            reached as f64 / moved.len() as f64,
+            None,
+        );
+    }
+    out
 }

@@ -15,12 +15,14 @@ mod checks;
 mod config;
 mod figures;
 mod learning;
+mod repeats;
 mod tables;
 
 pub use arms::ArmSet;
 pub use brute_force::{
     BruteForce, BruteForceMap, BruteForceParams, FixedArmRun, Optimum, run_brute_force,
 };
+pub use brute_force::{HeldOutOptimum, held_out_optimum, run_brute_force_half};
 pub use checks::rl_checks;
 pub use config::{
     BruteForceConfig, ComparisonConfig, FixationSet, LearningRunConfig, ResolvedLearningRun,
@@ -31,6 +33,7 @@ pub use learning::{
     BlockParams, LearningBlock, PerceptionBandit, PullOutcome, RunSummary, Trace,
     regret_checkpoints, run_block, run_learner,
 };
+pub use repeats::run_rl_repeats;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -123,6 +126,9 @@ pub struct RlResults {
     pub risk_sweep: Vec<LearningBlock>,
     /// One block per (learner, ratio), learner-major.
     pub comparison: Vec<LearningBlock>,
+    /// The brute-force map of the first half of its episodes, for the split-half
+    /// optimum ([`brute_force::held_out_optimum`]); `None` for a map of fewer than 2 episodes.
+    pub split_half: Option<BruteForceMap>,
 }
 
 /// What a finished RL sweep returns.
@@ -144,6 +150,8 @@ pub struct RlOutcome {
 const BRUTE_FILE: &str = "brute_force.ron";
 /// File name of the learning-run part.
 const LEARNING_FILE: &str = "learning_run.ron";
+/// File name of the first half of the brute-force map (split-half optimum).
+const HALF_FILE: &str = "brute_force_half.ron";
 
 fn risk_file(j: usize) -> String {
     format!("risk-{j:03}.ron")
@@ -414,6 +422,28 @@ pub fn run_rl_sweep(
             b
         }
     };
+    // The first half of the map's episodes, for the optimum chosen on one half and
+    // scored on the other (its own part; silent: not counted in the progress).
+    let half_path = part_path(&out, HALF_FILE);
+    let split_half = match load_if(resume, &half_path, |h: &BruteForceMap| {
+        h.arms == resolved.arms && h.episodes == resolved.episodes / 2
+    }) {
+        Some(h) => Some(h),
+        None if resolved.episodes >= 2 => {
+            let params = BruteForceParams {
+                episodes: resolved.episodes,
+                max_contacts: resolved.max_contacts,
+                seed: resolved.seed,
+                fixed_arm: resolved.fixed_arm,
+                trajectories: 0,
+            };
+            let h =
+                pool.install(|| brute_force::run_brute_force_half(setup, &resolved.arms, &params))?;
+            write_ron(&half_path, &h)?;
+            Some(h)
+        }
+        None => None,
+    };
     let params = BlockParams {
         setup,
         map: &brute.map,
@@ -495,6 +525,7 @@ pub fn run_rl_sweep(
         learning_run: learning,
         risk_sweep: load(&risk_jobs)?,
         comparison: load(&cmp_jobs)?,
+        split_half,
     };
     let checks = finalize(&out, &manifest, &results)?;
     Ok(RlOutcome {

@@ -3,7 +3,11 @@
 //! 1. Fully active fixation gives at least 3x smaller mean horizontal location
 //!    error than passive at `theta_id = 0.9` (paper: 1.7 mm -> 0.4 mm).
 //! 2. Errors fall as `theta_loc` goes from 1 (passive) through weakly active to 0
-//!    (monotone within standard errors) at `theta_id = 0.9`.
+//!    at `theta_id = 0.9`: the weighted least-squares slope of the horizontal
+//!    error against `theta_loc` has its 95 % interval above 0, and no error
+//!    measure has a slope significantly below 0. One test per measure, so a
+//!    plateau near `theta_loc = 0` does not fail by chance as a chain of
+//!    pairwise comparisons does (`docs/simulators.md`).
 //! 3. Relocation noise with `sigma` 1-2 lowers decision time at equal
 //!    `theta_id` and improves acuity at equal mean decision time.
 //! 4. Decision time rises steeply with `theta_id` (paper: 1-2 contacts below
@@ -11,6 +15,8 @@
 
 use abp_core::ClassSpace;
 
+use crate::evidence::Effect;
+use crate::evidence_stats::{LEVEL, RunEffect, Trend, weighted_slope};
 use crate::montecarlo::{OutcomeStats, SteeringResult};
 use crate::report::Check;
 
@@ -53,6 +59,169 @@ pub(super) fn interpolate(curve: &[(f64, f64)], x: f64) -> Option<f64> {
         })
 }
 
+/// The noise-free fixation runs at `theta_id = 0.9`, by `theta_loc` descending.
+fn theta_loc_chain(results: &[SteeringResult]) -> Vec<(f64, &OutcomeStats)> {
+    let mut chain: Vec<(f64, &OutcomeStats)> = results
+        .iter()
+        .filter(|r| {
+            r.steering.sigma() == 0.0
+                && matches!(r.steering, crate::config::Steering::Fixation { .. })
+        })
+        .filter_map(|r| at(r, THETA).map(|s| (r.steering.theta_loc(), s)))
+        .collect();
+    chain.sort_by(|a, b| b.0.total_cmp(&a.0));
+    chain
+}
+
+/// Names of the error measures: the location axes, then the identity.
+fn measure_names(space: &ClassSpace) -> Vec<String> {
+    let mut names: Vec<String> = space
+        .location()
+        .axes()
+        .iter()
+        .map(|a| a.name.clone())
+        .collect();
+    names.push("id".into());
+    names
+}
+
+/// `(theta_loc, error, SE)` of measure `m` (location axes first, then identity) along `chain`.
+fn chain_points(chain: &[(f64, &OutcomeStats)], m: usize) -> Vec<(f64, f64, f64)> {
+    chain
+        .iter()
+        .map(|(t, s)| {
+            let e = s.err_loc.get(m).unwrap_or(&s.err_id);
+            (*t, e.mean(), e.se())
+        })
+        .collect()
+}
+
+/// SE of `a / b` from the SEs of `a` and `b` (delta method, independent).
+fn ratio_se(a: f64, sa: f64, b: f64, sb: f64) -> f64 {
+    (a / b).abs() * ((sa / a).powi(2) + (sb / b).powi(2)).sqrt()
+}
+
+/// The effect sizes of findings 1-4 on one run's `results` (those it can compute).
+pub(crate) fn solid_effects(space: &ClassSpace, results: &[SteeringResult]) -> Vec<Effect> {
+    let mut out = Vec::new();
+    if space.location().n_axes() == 0 {
+        return out;
+    }
+    let axis0 = &space.location().axes()[0];
+    let u = &axis0.unit;
+    let mut push = |finding: usize, name: String, bar: &str, value: f64, se: f64| {
+        out.push(Effect {
+            finding,
+            name,
+            bar: bar.into(),
+            run: RunEffect {
+                value,
+                se: Some(se),
+            },
+        });
+    };
+    let passive = find(results, |r| r.steering.policy_name() == "passive");
+    let active = find(results, |r| r.steering.policy_name() == "active");
+    if let (Some(p), Some(a)) = (
+        passive.and_then(|r| at(r, THETA)),
+        active.and_then(|r| at(r, THETA)),
+    ) {
+        let (ep, ea) = (p.err_loc[0], a.err_loc[0]);
+        push(
+            1,
+            format!("passive / active {} error at theta_id {THETA}", axis0.name),
+            ">= 3",
+            ep.mean() / ea.mean().max(1e-12),
+            ratio_se(ep.mean(), ep.se(), ea.mean().max(1e-12), ea.se()),
+        );
+    }
+    let chain = theta_loc_chain(results);
+    if let Some(t) = weighted_slope(&chain_points(&chain, 0)) {
+        push(
+            2,
+            format!(
+                "slope of {} error against theta_loc ({u} per unit)",
+                axis0.name
+            ),
+            "> 0",
+            t.slope,
+            t.se,
+        );
+    }
+    if let Some(act) = active {
+        let mut curve: Vec<(f64, f64, f64)> = act
+            .overall
+            .iter()
+            .map(|s| (s.taps.mean(), s.err_loc[0].mean(), s.err_loc[0].se()))
+            .collect();
+        curve.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let means: Vec<(f64, f64)> = curve.iter().map(|c| (c.0, c.1)).collect();
+        let ses: Vec<(f64, f64)> = curve.iter().map(|c| (c.0, c.2)).collect();
+        for r in results
+            .iter()
+            .filter(|r| r.steering.policy_name() == "active-noise" && r.steering.sigma() <= 2.0)
+        {
+            let (Some(n), Some(a)) = (at(r, THETA), at(act, THETA)) else {
+                continue;
+            };
+            let sigma = r.steering.sigma();
+            push(
+                3,
+                format!("sigma {sigma}: contacts saved at theta_id {THETA}"),
+                "> 0",
+                a.taps.mean() - n.taps.mean(),
+                (a.taps.se().powi(2) + n.taps.se().powi(2)).sqrt(),
+            );
+            let x = n.taps.mean();
+            if let (Some(e), Some(se)) = (interpolate(&means, x), interpolate(&ses, x)) {
+                push(
+                    3,
+                    format!(
+                        "sigma {sigma}: {} error below noise-free at equal contacts ({u})",
+                        axis0.name
+                    ),
+                    "> 0",
+                    e - n.err_loc[0].mean(),
+                    (se.powi(2) + n.err_loc[0].se().powi(2)).sqrt(),
+                );
+            }
+        }
+    }
+    for r in [passive, active].into_iter().flatten() {
+        let policy = r.steering.policy_name();
+        if let Some((_, s)) = r
+            .theta_id
+            .iter()
+            .zip(&r.overall)
+            .filter(|(t, _)| **t < 0.5)
+            .max_by(|a, b| a.1.taps.mean().total_cmp(&b.1.taps.mean()))
+        {
+            push(
+                4,
+                format!("{policy}: most contacts below theta_id 0.5"),
+                "<= 2.5",
+                s.taps.mean(),
+                s.taps.se(),
+            );
+        }
+        if let (Some(t5), Some(t9)) = (at(r, 0.5), at(r, THETA)) {
+            push(
+                4,
+                format!("{policy}: contacts at theta_id {THETA} / at 0.5"),
+                ">= 3",
+                t9.taps.mean() / t5.taps.mean().max(1e-12),
+                ratio_se(
+                    t9.taps.mean(),
+                    t9.taps.se(),
+                    t5.taps.mean().max(1e-12),
+                    t5.taps.se(),
+                ),
+            );
+        }
+    }
+    out
+}
+
 /// Checks findings 1-4 of paper 000 on `results`.
 pub fn solid_checks(space: &ClassSpace, results: &[SteeringResult]) -> Vec<Check> {
     let mut checks = Vec::new();
@@ -84,67 +253,55 @@ pub fn solid_checks(space: &ClassSpace, results: &[SteeringResult]) -> Vec<Check
         }
         _ => missing(&name1, "passive and active runs at theta_id = 0.9"),
     });
-    // 2.
-    let name2 =
-        format!("2. errors fall as theta_loc goes 1 -> 0 (theta_id = {THETA}, within 2 SE)");
-    let mut chain: Vec<(f64, &OutcomeStats)> = results
-        .iter()
-        .filter(|r| {
-            r.steering.sigma() == 0.0
-                && matches!(r.steering, crate::config::Steering::Fixation { .. })
-        })
-        .filter_map(|r| at(r, THETA).map(|s| (r.steering.theta_loc(), s)))
-        .collect();
-    chain.sort_by(|a, b| b.0.total_cmp(&a.0));
+    // 2. One trend test per error measure instead of pairwise comparisons
+    // between neighbouring theta_loc values (36 of them at the paper's 13 values x 3
+    // measures, each a 2 % false alarm once the errors flatten out).
+    let name2 = format!(
+        "2. errors fall as theta_loc goes 1 -> 0 (theta_id = {THETA}; slope of error against theta_loc, {:.0} % interval above 0, no measure rising)",
+        100.0 * LEVEL
+    );
+    let chain = theta_loc_chain(results);
     if chain.len() < 2 {
         checks.push(missing(&name2, "two or more theta_loc values"));
     } else {
-        let mut violations = Vec::new();
-        let measures = space.location().n_axes() + 1;
-        for m in 0..measures {
-            let get = |s: &OutcomeStats| {
-                if m < s.err_loc.len() {
-                    s.err_loc[m]
-                } else {
-                    s.err_id
-                }
-            };
-            for w in chain.windows(2) {
-                let (a, b) = (get(w[0].1), get(w[1].1));
-                let tol = 2.0 * (a.se().powi(2) + b.se().powi(2)).sqrt();
-                if b.mean() > a.mean() + tol {
-                    violations.push(format!(
-                        "measure {m}: theta_loc {} -> {}: {:.3} -> {:.3}",
-                        w[0].0,
-                        w[1].0,
-                        a.mean(),
-                        b.mean()
-                    ));
-                }
-            }
-        }
-        let first = chain.first().map(|c| c.1);
-        let last = chain.last().map(|c| c.1);
-        let overall = match (first, last) {
-            (Some(f), Some(l)) => l.err_loc[0].mean() < f.err_loc[0].mean(),
-            _ => false,
-        };
+        let names = measure_names(space);
+        let trends: Vec<Option<Trend>> = (0..names.len())
+            .map(|m| weighted_slope(&chain_points(&chain, m)))
+            .collect();
+        let x_rises = trends[0].is_some_and(|t| t.rises());
+        let rising: Vec<&str> = trends
+            .iter()
+            .zip(&names)
+            .filter(|(t, _)| t.is_some_and(|t| t.falls()))
+            .map(|(_, n)| n.as_str())
+            .collect();
+        let slopes: Vec<String> = trends
+            .iter()
+            .zip(&names)
+            .map(|(t, n)| match t {
+                Some(t) => format!("{n} {}", t.interval.show(3)),
+                None => format!("{n} n/a"),
+            })
+            .collect();
         checks.push(Check {
             name: name2,
-            pass: violations.is_empty() && overall,
-            detail: if violations.is_empty() {
-                format!(
-                    "{} error over theta_loc {:?}: {:?}",
-                    axis0.name,
-                    chain.iter().map(|c| c.0).collect::<Vec<_>>(),
-                    chain
-                        .iter()
-                        .map(|c| (c.1.err_loc[0].mean() * 1000.0).round() / 1000.0)
-                        .collect::<Vec<_>>()
-                )
-            } else {
-                violations.join("; ")
-            },
+            pass: x_rises && rising.is_empty(),
+            detail: format!(
+                "slope per unit theta_loc (weighted least squares over {} theta_loc values): {}; {}; {} error over theta_loc {:?}: {:?}",
+                chain.len(),
+                slopes.join(", "),
+                if rising.is_empty() {
+                    "no measure rises towards theta_loc 0".to_string()
+                } else {
+                    format!("rising towards theta_loc 0: {}", rising.join(", "))
+                },
+                axis0.name,
+                chain.iter().map(|c| c.0).collect::<Vec<_>>(),
+                chain
+                    .iter()
+                    .map(|c| (c.1.err_loc[0].mean() * 1000.0).round() / 1000.0)
+                    .collect::<Vec<_>>()
+            ),
         });
     }
     // 3.

@@ -5,8 +5,10 @@
 mod checks;
 mod figures;
 mod paper;
+mod repeats;
 
 pub use checks::solid_checks;
+pub use repeats::run_solid_repeats;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -266,9 +268,8 @@ pub fn finalize(
     for (file, caption) in &figures {
         report.figure(file, caption);
     }
-    if let Some((header, rows)) = paper::paper_table(space, results) {
-        report.heading("Acuity at 5 contacts beside paper 000 Sec. V (informative, not a check)");
-        report.table(&header, &rows);
+    if let Some(acuities) = paper::acuities(space, results) {
+        paper::report_acuities(&mut report, &[acuities]);
     }
     report.heading("Summary");
     let (header, rows) = summary_table(space, results);

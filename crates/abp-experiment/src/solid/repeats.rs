@@ -1,0 +1,84 @@
+//! The SOLID sweep over several recordings and run seeds: one ordinary sweep
+//! folder per run under `<out>/runs/`, then the evidence report (each finding's
+//! k of K x R and its pooled effect sizes, the acuities of paper 000 Fig. 6 over
+//! the runs beside the paper's).
+
+use super::checks::solid_effects;
+use super::{SolidManifest, SweepOptions, paper, run_solid_sweep};
+use crate::config::SolidSweepConfig;
+use crate::evidence::{
+    EvidenceOutcome, RepeatPlan, RunEvidence, plan_runs, recordings, write_evidence,
+};
+use crate::observer::SweepObserver;
+use crate::output::{OutputDir, read_ron};
+use crate::{ExperimentError, Result};
+
+/// Runs the SOLID sweep `config` over `plan` (recordings x run seeds) and writes
+/// the evidence report into `options.out`; each run's own folder is
+/// `options.out/runs/<recording>-<run seed>/` (resumable with `options.resume`).
+pub fn run_solid_repeats(
+    config: &SolidSweepConfig,
+    options: &SweepOptions,
+    plan: RepeatPlan,
+    observer: &dyn SweepObserver,
+) -> Result<EvidenceOutcome> {
+    plan.check()?;
+    if options.shard.is_some() {
+        return Err(ExperimentError::Unsupported {
+            what: "--shard with --recordings or --repeats".into(),
+        });
+    }
+    let sources = recordings(&config.dataset, plan.recordings, &options.datasets_root)?;
+    let mut runs = Vec::new();
+    let mut acuities = Vec::new();
+    let mut monte_carlo_s = 0.0;
+    let mut trials = 0;
+    for (key, source) in plan_runs(plan, &sources, config.seed.unwrap_or(1)) {
+        let mut c = config.clone();
+        c.dataset = source;
+        c.seed = Some(key.run_seed);
+        let dir = options.out.join("runs").join(key.folder());
+        let opts = SweepOptions {
+            out: dir.clone(),
+            ..options.clone()
+        };
+        let outcome = run_solid_sweep(&c, &opts, observer)?;
+        monte_carlo_s += outcome.monte_carlo_s;
+        let manifest: SolidManifest = read_ron(&OutputDir::new(&dir).manifest())?;
+        trials = manifest.config.trials;
+        if let Some(a) = paper::acuities(&manifest.space, &outcome.results) {
+            acuities.push(a);
+        }
+        runs.push(RunEvidence {
+            effects: solid_effects(&manifest.space, &outcome.results),
+            key,
+            dir,
+            checks: outcome.checks,
+        });
+    }
+    let seeds: Vec<String> = sources
+        .iter()
+        .map(|(_, s)| s.map_or("folder".into(), |s| s.to_string()))
+        .collect();
+    let intro = format!(
+        "Paper 000's findings over {} simulated recording(s) of the data set (recipe seeds {}; the first is the \
+         shipped one) x {} run seed(s) from {}, {trials} trials per configuration. Each run's own report is in \
+         its folder under runs/.",
+        plan.recordings,
+        seeds.join(", "),
+        plan.repeats,
+        config.seed.unwrap_or(1),
+    );
+    write_evidence(
+        &options.out,
+        "abp SOLID sweep over recordings and run seeds",
+        &intro,
+        runs,
+        monte_carlo_s,
+        |report| {
+            if !acuities.is_empty() {
+                paper::report_acuities(report, &acuities);
+            }
+        },
+    )
+}
