@@ -153,7 +153,8 @@ pub fn normal_cdf(z: f64) -> f64 {
 
 /// Quantile `p` in (0, 1) of Student's t with `df >= 1` (bisection on the CDF).
 pub fn student_t_quantile(p: f64, df: f64) -> f64 {
-    if !(p > 0.0 && p < 1.0) || !(df > 0.0) {
+    let valid = p > 0.0 && p < 1.0 && df > 0.0;
+    if !valid {
         return f64::NAN;
     }
     if (p - 0.5).abs() < 1e-15 {

@@ -247,20 +247,6 @@ pub fn hand_checks(results: &HandResults) -> Vec<Check> {
     checks
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn interpolation_is_linear_and_bounded() {
-        let c = [(1.0, 0.4, 0.01), (3.0, 0.2, 0.03)];
-        let (e, se) = interpolate(&c, 2.0).unwrap();
-        assert!((e - 0.3).abs() < 1e-12 && (se - 0.02).abs() < 1e-12);
-        assert!(interpolate(&c, 0.5).is_none());
-        assert!(interpolate(&c, 3.5).is_none());
-    }
-}
-
 /// The effect sizes behind [`hand_checks`] on one run (finding numbers are the
 /// positions in its check table): error gaps in percentage points.
 pub(crate) fn hand_effects(results: &HandResults) -> Vec<Effect> {
@@ -333,4 +319,18 @@ pub(crate) fn hand_effects(results: &HandResults) -> Vec<Effect> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolation_is_linear_and_bounded() {
+        let c = [(1.0, 0.4, 0.01), (3.0, 0.2, 0.03)];
+        let (e, se) = interpolate(&c, 2.0).unwrap();
+        assert!((e - 0.3).abs() < 1e-12 && (se - 0.02).abs() < 1e-12);
+        assert!(interpolate(&c, 0.5).is_none());
+        assert!(interpolate(&c, 3.5).is_none());
+    }
 }

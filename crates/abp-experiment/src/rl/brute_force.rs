@@ -354,3 +354,78 @@ pub fn run_brute_force(
         fixed,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use abp_core::{ClassSpace, Identity, LocationAxis, stream_rng};
+    use rand::RngExt;
+
+    use super::*;
+
+    /// A map of `arms` whose arms all have mean reward `-0.5` (taps 0, error
+    /// Bernoulli(0.5)) over `episodes` episodes drawn from `rng`.
+    fn noisy_map(arms: &ArmSet, episodes: usize, rng: &mut impl rand::Rng) -> BruteForceMap {
+        let cells = (0..arms.len())
+            .map(|_| {
+                let mut s = OutcomeStats::default();
+                for _ in 0..episodes {
+                    s.taps.push(0.0);
+                    s.err_id
+                        .push(f64::from(u8::from(rng.random::<f64>() < 0.5)));
+                }
+                s
+            })
+            .collect();
+        BruteForceMap {
+            arms: arms.clone(),
+            episodes,
+            cells,
+        }
+    }
+
+    fn add(a: &BruteForceMap, b: &BruteForceMap) -> BruteForceMap {
+        let mut m = a.clone();
+        m.episodes += b.episodes;
+        for (x, y) in m.cells.iter_mut().zip(&b.cells) {
+            x.taps.merge(&y.taps);
+            x.err_id.merge(&y.err_id);
+        }
+        m
+    }
+
+    #[test]
+    fn the_split_half_optimum_removes_the_best_of_many_bias() {
+        let space = ClassSpace::new(
+            vec![LocationAxis::new("x", "mm", 0.0, 1.0, 16).unwrap()],
+            Identity::labelled("rod", ["a", "b"]).unwrap(),
+        )
+        .unwrap();
+        let fix: Vec<f64> = (0..16).map(f64::from).collect();
+        let arms = ArmSet::new(&space, &super::super::rl_thresholds(), &fix).unwrap();
+        // Every arm has true reward -0.5: the in-sample best of 208 noisy means sits
+        // well above it (about 2.7 SE for 208 arms), the held-out one does not.
+        let mut rng = stream_rng(3, &[4]);
+        let (mut in_sample, mut held_out) = (0.0, 0.0);
+        let reps = 20;
+        for _ in 0..reps {
+            let a = noisy_map(&arms, 200, &mut rng);
+            let b = noisy_map(&arms, 200, &mut rng);
+            let full = add(&a, &b);
+            // The second half is recovered from the full map and the first.
+            let other = full.without(&a).unwrap();
+            assert_eq!(other.episodes, 200);
+            assert!((other.cells[5].err_id.mean() - b.cells[5].err_id.mean()).abs() < 1e-12);
+            let o = held_out_optimum(&full, &a, 0.1).unwrap();
+            in_sample += o.in_sample / f64::from(reps);
+            held_out += o.held_out / f64::from(reps);
+        }
+        // SE of one arm's mean over 400 episodes: 0.025; of the held-out mean over
+        // 20 repeats: 0.025 / sqrt(2 * 20) ~ 0.004.
+        assert!(in_sample > -0.5 + 0.05, "in-sample {in_sample}");
+        assert!((held_out + 0.5).abs() < 0.015, "held-out {held_out}");
+        // A half that is not part of the map is refused.
+        let mut wrong = noisy_map(&arms, 10, &mut rng);
+        wrong.cells.pop();
+        assert!(noisy_map(&arms, 20, &mut rng).without(&wrong).is_err());
+    }
+}

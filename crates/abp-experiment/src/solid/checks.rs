@@ -399,3 +399,121 @@ pub fn solid_checks(space: &ClassSpace, results: &[SteeringResult]) -> Vec<Check
     }
     checks
 }
+
+#[cfg(test)]
+mod tests {
+    use abp_core::{Identity, LocationAxis, stream_rng};
+    use rand::RngExt;
+
+    use super::*;
+    use crate::MeanSe;
+    use crate::config::{Steering, paper_thresholds};
+
+    /// A SE of `se` and a mean of `mean` from two values.
+    fn stat(mean: f64, se: f64) -> MeanSe {
+        let mut m = MeanSe::default();
+        m.push(mean - se);
+        m.push(mean + se);
+        m
+    }
+
+    /// Noise-free fixation runs over the paper's `theta_loc` values with errors
+    /// `f(theta_loc) + noise` at `theta_id` 0.9 (the only threshold).
+    fn chain(f: impl Fn(f64) -> f64, se: f64, seed: u64) -> Vec<SteeringResult> {
+        chain_with(f, |_| 0.1, |_| 0.5, se, seed)
+    }
+
+    /// As [`chain`], with the y and identity errors `fy` and `fid` of `theta_loc`.
+    fn chain_with(
+        f: impl Fn(f64) -> f64,
+        fy: impl Fn(f64) -> f64,
+        fid: impl Fn(f64) -> f64,
+        se: f64,
+        seed: u64,
+    ) -> Vec<SteeringResult> {
+        let mut rng = stream_rng(seed, &[5]);
+        let mut t = paper_thresholds();
+        t.push(1.0);
+        t.iter()
+            .map(|&theta_loc| {
+                // Uniform noise of variance se^2.
+                let mut noise = || se * 3f64.sqrt() * (2.0 * rng.random::<f64>() - 1.0);
+                let e = f(theta_loc);
+                SteeringResult {
+                    steering: Steering::Fixation {
+                        theta_loc,
+                        sigma: 0.0,
+                    },
+                    theta_id: vec![THETA],
+                    overall: vec![OutcomeStats {
+                        taps: stat(5.0, 0.1),
+                        err_loc: vec![stat(e + noise(), se), stat(fy(theta_loc) + noise(), se)],
+                        err_id: stat(fid(theta_loc) + noise(), se),
+                        capped: 0,
+                    }],
+                    per_location: Vec::new(),
+                    trajectories: Vec::new(),
+                }
+            })
+            .collect()
+    }
+
+    fn space() -> ClassSpace {
+        ClassSpace::new(
+            vec![
+                LocationAxis::new("x", "mm", 0.0, 1.0, 20).unwrap(),
+                LocationAxis::new("y", "mm", 0.0, 0.4, 10).unwrap(),
+            ],
+            Identity::labelled("rod", ["a", "b"]).unwrap(),
+        )
+        .unwrap()
+    }
+
+    fn finding2(results: &[SteeringResult]) -> Check {
+        solid_checks(&space(), results)
+            .into_iter()
+            .find(|c| c.name.starts_with("2."))
+            .unwrap()
+    }
+
+    #[test]
+    fn finding_2_fails_on_a_flat_curve_and_holds_on_a_plateau_that_rises_to_passive() {
+        // A flat curve passes by chance in about 2.5 % of draws (one-sided test on
+        // x, times the chance that neither other measure falls): at most 5 % of 400
+        // (expected 10, SD 3; the 36 pairwise comparisons this replaces fail a
+        // flat curve almost always, but also a plateau).
+        let flat_passes = (0..400)
+            .filter(|&seed| finding2(&chain(|_| 0.05, 0.004, seed)).pass)
+            .count();
+        assert!(flat_passes <= 20, "{flat_passes} of 400 flat curves pass");
+        for seed in 0..20 {
+            // Finding 2's shape: a floor near theta_loc 0 (where pairwise 2-SE
+            // comparisons fail by chance), rising towards passive.
+            let rising = finding2(&chain_with(
+                |t| 0.03 + 0.3 * t.powi(3),
+                |t| 0.4 + 0.3 * t,
+                |t| 0.6 + 0.9 * t,
+                0.004,
+                seed,
+            ));
+            assert!(rising.pass, "seed {seed}: {}", rising.detail);
+        }
+        // An error measure that rises towards theta_loc 0 fails the finding, even
+        // when x falls.
+        let mut r = chain(|t| 0.03 + 0.3 * t, 0.004, 1);
+        for s in &mut r {
+            let t = s.steering.theta_loc();
+            s.overall[0].err_id = stat(0.9 - 0.4 * t, 0.004);
+        }
+        let c = finding2(&r);
+        assert!(
+            !c.pass && c.detail.contains("rising towards theta_loc 0: id"),
+            "{}",
+            c.detail
+        );
+        // Effect size: the x slope with its SE.
+        let e = solid_effects(&space(), &chain(|t| 0.03 + 0.3 * t, 0.004, 2));
+        let slope = e.iter().find(|e| e.finding == 2).unwrap();
+        assert!((slope.run.value - 0.3).abs() < 0.03, "{slope:?}");
+    }
+}

@@ -286,7 +286,7 @@ mod tests {
         let space = space(Some(vec![4.0, 6.0]));
         let one = acuities(&space, &results).unwrap();
         assert_eq!(one.len(), 9);
-        let pooled = pool_acuities(&[one.clone()]);
+        let pooled = pool_acuities(std::slice::from_ref(&one));
         let (header, rows) = acuity_table(&pooled);
         assert_eq!(header.len(), 7);
         assert_eq!(
