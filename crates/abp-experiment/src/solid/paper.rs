@@ -216,6 +216,21 @@ pub(crate) fn report_acuities(report: &mut crate::report::Report, runs: &[Vec<Ac
     );
     let (header, rows) = acuity_table(&pooled);
     report.table(&header, &rows);
+    let flat: Vec<String> = pooled
+        .iter()
+        .filter(|p| p.acuity.policy == "passive")
+        .filter_map(|p| {
+            let (c, t) = (p.at_contacts?.estimate, p.at_theta?.estimate);
+            (t >= 0.9 * c).then(|| format!("e_{} {c:.3} -> {t:.3}", p.acuity.measure))
+        })
+        .collect();
+    if !flat.is_empty() {
+        report.paragraph(&format!(
+            "Passive errors from 5 contacts to theta_id 0.9 (more contacts): {}; they improve by less than 10 %, \
+             where the paper's improve with the threshold (Fig. 6A-C).",
+            flat.join(", ")
+        ));
+    }
     let far = far_from_paper(&pooled);
     if far.is_empty() {
         report.paragraph("Every acuity is within a factor 2 of the paper's.");
