@@ -72,7 +72,10 @@ fn repeats_run_every_seed_as_its_own_sweep_and_count_the_findings() {
     // Finding 1's ratio over two runs has an interval.
     let row = findings.lines().find(|l| l.starts_with("1,")).unwrap();
     let cols: Vec<&str> = row.rsplitn(3, ',').collect();
-    assert!(cols[0].parse::<f64>().is_ok() && cols[1].parse::<f64>().is_ok(), "{row}");
+    assert!(
+        cols[0].parse::<f64>().is_ok() && cols[1].parse::<f64>().is_ok(),
+        "{row}"
+    );
     let effects = fs::read_to_string(out.join("effects.csv")).unwrap();
     assert!(effects.lines().count() > 2);
     // More recordings of a folder are refused, naming the option.

@@ -196,7 +196,15 @@ pub(crate) fn far_from_paper(pooled: &[PooledAcuity]) -> Vec<String> {
 
 /// Why the simulator's acuities differ from paper 000's (from `docs/simulators.md`,
 /// "Recalibration with the whole-skin bulge").
-pub(crate) const WHY_DIFFERENT: &str = "Why: the simulated taxels drift in sensitivity between the training and     the test session (session_gain_drift 0.2 in solid-2d). The drift is what makes passive perception     confidently wrong at the ends of the sweep, as in paper 000, but a taxel that reads 20 % louder looks like     a deeper tap or a larger rod, so it confuses depth (e_y) and rod (e_id) more than position (e_x). It is fixed     for the whole test session, so more contacts of the same class repeat the same bias: passive acuity does     not improve with more contacts as the paper's does. A gentler drift matches the paper's vertical and     identity acuity but makes the findings depend more on the run seed (docs/simulators.md). The simulator is     not recalibrated to these figures here.";
+pub(crate) const WHY_DIFFERENT: &str = "Why (docs/simulators.md, \"Recalibration with the whole-skin bulge\"): \
+    the simulated taxels drift in sensitivity between the training and the test session \
+    (session_gain_drift 0.2 in solid-2d). The drift is what makes passive perception confidently wrong at \
+    the ends of the sweep, as in paper 000, but a taxel that reads 20 % louder looks like a deeper tap or a \
+    larger rod, so it confuses depth (e_y) and rod (e_id) more than position (e_x), whose errors are \
+    smaller than the paper's. The drift is fixed for the whole test session, so more contacts of the same \
+    class repeat the same bias, and passive acuity does not improve with more contacts as the paper's \
+    does. A gentler drift matches the paper's vertical and identity acuity but makes finding 2 depend on \
+    the run seed under the old pairwise check. The simulator is not recalibrated to these figures here.";
 
 /// The acuity section of a SOLID report over `runs` (one or several runs' acuities).
 pub(crate) fn report_acuities(report: &mut crate::report::Report, runs: &[Vec<Acuity>]) {
