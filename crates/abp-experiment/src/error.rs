@@ -115,6 +115,9 @@ pub enum ExperimentError {
     /// Simulator error.
     #[error(transparent)]
     Sim(#[from] abp_sim::SimError),
+    /// Perception-loop error (sessions, environments, the action model).
+    #[error(transparent)]
+    Loop(#[from] abp_loop::LoopError),
     /// Bandit error.
     #[error(transparent)]
     Bandit(#[from] abp_bandit::BanditError),

@@ -3,7 +3,6 @@
 pub mod config;
 pub mod dataset_report;
 mod environment;
-mod episode;
 mod error;
 pub mod figures;
 pub mod hand;
@@ -20,8 +19,10 @@ pub mod rl;
 pub mod solid;
 mod stats;
 
-pub use environment::{Environment, Evidence, ReplayEnvironment, TapperEnvironment};
-pub use episode::{Decision, EpisodeScratch, Step, run_episode};
+pub use abp_loop::{
+    Decision, Environment, EpisodeScratch, Evidence, Step, TapperEnvironment, run_episode,
+};
+pub use environment::ReplayEnvironment;
 pub use error::{ExperimentError, Result};
 pub use held_out::held_out_rows;
 pub use likelihood_table::LikelihoodTable;

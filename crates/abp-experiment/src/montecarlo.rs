@@ -12,6 +12,7 @@ use std::sync::Arc;
 
 use abp_core::{ClassSpace, stream_rng};
 use abp_filter::Belief;
+use abp_loop::{Decision, EpisodeScratch, Step, run_episode};
 use abp_policy::{
     ContactPredictor, FixationNoiseParams, FixationParams, FixationPoint, FixationWithNoise,
     InfoGainMoveParams, InfoGainMoves, MoveTargets, Policy,
@@ -23,7 +24,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::Steering;
 use crate::environment::ReplayEnvironment;
-use crate::episode::{Decision, EpisodeScratch, Step, run_episode};
 use crate::likelihood_table::LikelihoodTable;
 use crate::stats::MeanSe;
 use crate::{ExperimentError, Result};

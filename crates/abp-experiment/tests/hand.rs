@@ -8,20 +8,16 @@ mod common;
 use std::path::Path;
 use std::sync::atomic::Ordering;
 
-use abp_core::{ClassSpace, Identity};
+use abp_core::ClassSpace;
 use abp_experiment::config::DatasetSource;
 use abp_experiment::hand::{
-    EpisodeLimits, HandDecision, HandEnvironment, HandModel, HandPolicy, HandSweepConfig, LiveHand,
-    LiveHandEnvironment, ObjectModel, ReplaySplit, hand_predictor, hand_setup, prepare_hand,
-    run_hand_episode, run_hand_sweep, run_live, run_simulated,
+    HandModel, HandPolicy, HandSweepConfig, LiveHand, LiveHandEnvironment, ObjectModel,
+    ReplaySplit, hand_predictor, hand_setup, prepare_hand, run_hand_sweep, run_live, run_simulated,
 };
 use abp_experiment::solid::SweepOptions;
-use abp_experiment::{Evidence, ExperimentError, Silent};
-use abp_filter::Belief;
-use abp_policy::{ActionPolicy, ExplorationParams, RandomExploration};
+use abp_experiment::{ExperimentError, Silent};
 use abp_sim::HandSimParams;
 use common::count::Count;
-use rand::SeedableRng;
 
 fn small_config() -> HandSweepConfig {
     let mut c = HandSweepConfig {
@@ -162,86 +158,6 @@ fn one_episode_serves_every_threshold_exactly_when_the_policy_ignores_it() {
     )
     .unwrap();
     assert_eq!(both.stats[1], high.stats[0]);
-}
-
-/// Always returns the same likelihood row: object 0 twice as likely as the others.
-struct Biased {
-    row: Vec<f64>,
-}
-
-impl HandEnvironment for Biased {
-    fn n_actions(&self) -> usize {
-        4
-    }
-    fn grasp(&mut self, _action: usize) -> abp_experiment::Result<Evidence<'_>> {
-        Ok(Evidence::Likelihood(&self.row))
-    }
-}
-
-#[test]
-fn the_stop_rule_matches_the_closed_form() {
-    // P(object 0) after k grasps = 2^k / (2^k + 5): 0.29, 0.44, 0.62, 0.76, 0.86, 0.93.
-    let space = ClassSpace::identity_only(
-        Identity::labelled("object", ["a", "b", "c", "d", "e", "f"]).unwrap(),
-    )
-    .unwrap();
-    let mut env = Biased {
-        row: vec![2.0, 1.0, 1.0, 1.0, 1.0, 1.0],
-    };
-    let mut policy = RandomExploration::new(4, &ExplorationParams::new([3, 1])).unwrap();
-    let mut belief = Belief::uniform(&space);
-    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
-    let theta = [0.5, 0.9, 0.99];
-    let mut d = [HandDecision::default(); 3];
-    let limits = EpisodeLimits {
-        min_contacts: 1,
-        max_contacts: 8,
-    };
-    run_hand_episode(
-        &mut env,
-        &mut policy,
-        &mut belief,
-        &theta,
-        limits,
-        &mut rng,
-        &mut d,
-    )
-    .unwrap();
-    let at = |contacts, capped| HandDecision {
-        contacts,
-        object: 0,
-        capped,
-    };
-    assert_eq!(d, [at(3, false), at(6, false), at(8, true)]);
-    // The stop rule first applies after the initial exploration.
-    let limits = EpisodeLimits {
-        min_contacts: 4,
-        max_contacts: 8,
-    };
-    run_hand_episode(
-        &mut env,
-        &mut policy,
-        &mut belief,
-        &theta,
-        limits,
-        &mut rng,
-        &mut d,
-    )
-    .unwrap();
-    assert_eq!(d, [at(4, false), at(6, false), at(8, true)]);
-    // A policy over another number of actions is refused.
-    let mut wrong = RandomExploration::new(5, &ExplorationParams::default()).unwrap();
-    let e = run_hand_episode(
-        &mut env,
-        &mut wrong as &mut dyn ActionPolicy,
-        &mut belief,
-        &theta,
-        limits,
-        &mut rng,
-        &mut d,
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("random"), "{e}");
 }
 
 fn resolve_err(config: &HandSweepConfig) -> String {

@@ -73,8 +73,8 @@ impl HistogramModel {
     /// Computed as `counts x table / (samples * channels)`: the per-contact bin-count matrix
     /// `[contacts, channels*bins]` times the log-probability table `[channels*bins, classes]`,
     /// one faer matrix product per block of 2048 contacts. The product runs with faer's
-    /// global parallelism (`faer::get_global_parallelism()`, rayon over all threads by
-    /// default; set `faer::set_global_parallelism(faer::Par::Seq)` when calling from inside
+    /// global parallelism (`faer::get_global_parallelism()`: with this crate's `parallel`
+    /// feature, rayon over all threads by default; without it, one thread; set `faer::set_global_parallelism(faer::Par::Seq)` when calling from inside
     /// an outer parallel loop). Row `t` equals [`HistogramModel::log_likelihood`] of contact
     /// `t` up to rounding.
     ///

@@ -11,10 +11,10 @@ use abp_policy::{InfoGainParams, Objective, Unvisited};
 use abp_sim::HandSimParams;
 use serde::{Deserialize, Serialize};
 
-use super::model::{ObjectModel, check_object_set};
 use super::policy::HandPolicy;
 use crate::config::{DatasetSource, SweepFile};
 use crate::{ExperimentError, Result};
+use abp_loop::{ActionModelKind as ObjectModel, check_object_set};
 
 /// The shipped configuration (`crates/abp-experiment/configs/hand.ron`).
 const SHIPPED: &str = include_str!("../../configs/hand.ron");

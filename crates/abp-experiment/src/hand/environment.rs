@@ -1,36 +1,14 @@
-//! Where the hand's grasps come from: the [`HandEnvironment`] seam, the replay
-//! "simulated environment" of paper 002 Sec. 3 and any live [`Hand`] (the
-//! simulator, or a robot) scored by the object model as grasps arrive.
+//! The replay "simulated environment" of paper 002 Sec. 3: an
+//! [`abp_loop::ActionEnvironment`] over a recorded test split. The live hand
+//! (any [`abp_hw::Hand`] scored as grasps arrive) is
+//! [`abp_loop::LiveHandEnvironment`].
 
 use abp_hw::{Degrees, Hand};
+use abp_loop::{ActionEnvironment, Evidence, LoopError};
 use abp_sim::ReplayHand;
 
-use super::model::HandModel;
-use crate::environment::Evidence;
 use crate::likelihood_table::LikelihoodTable;
 use crate::{ExperimentError, Result};
-
-/// A source of grasps at chosen wrist orientations.
-pub trait HandEnvironment {
-    /// Number of orientations (actions) it can grasp at.
-    fn n_actions(&self) -> usize;
-
-    /// Rotates the wrist to orientation class `action`, grasps, opens, and
-    /// returns the evidence of the grasp over the objects (one entry per object).
-    fn grasp(&mut self, action: usize) -> Result<Evidence<'_>>;
-}
-
-fn check_action(action: usize, n_actions: usize) -> Result<()> {
-    if action < n_actions {
-        Ok(())
-    } else {
-        Err(ExperimentError::AxesMismatch {
-            what: format!("action {action}"),
-            expected: n_actions,
-            found: action + 1,
-        })
-    }
-}
 
 /// The replay environment (paper 002 Sec. 3, "simulated environment"): a grasp
 /// at orientation `o` returns a randomly drawn recorded test grasp of (o, object)
@@ -70,101 +48,27 @@ impl<'a> ReplayHandEnvironment<'a> {
     }
 }
 
-impl HandEnvironment for ReplayHandEnvironment<'_> {
+impl ActionEnvironment for ReplayHandEnvironment<'_> {
     fn n_actions(&self) -> usize {
         self.orientations_deg.len()
     }
 
-    fn grasp(&mut self, action: usize) -> Result<Evidence<'_>> {
-        check_action(action, self.orientations_deg.len())?;
+    fn contact_at(&mut self, action: usize) -> abp_loop::Result<Evidence<'_>> {
+        let Some(&deg) = self.orientations_deg.get(action) else {
+            return Err(LoopError::UnknownAction {
+                action,
+                n_actions: self.orientations_deg.len(),
+            });
+        };
         self.hand
-            .rotate_wrist(Degrees(self.orientations_deg[action]))?;
-        let t = self.hand.grasp_index()?;
-        let row = self.table.row(t).ok_or(ExperimentError::AxesMismatch {
+            .rotate_wrist(Degrees(deg))
+            .map_err(LoopError::backend)?;
+        let t = self.hand.grasp_index().map_err(LoopError::backend)?;
+        let row = self.table.row(t).ok_or(LoopError::LengthMismatch {
             what: "replay likelihood table rows".into(),
             expected: t + 1,
             found: self.table.rows(),
         })?;
         Ok(Evidence::Checked(row))
-    }
-}
-
-/// A live hand (simulator or robot): every grasp is new and is scored by the
-/// object model at the commanded orientation (paper 002 Eq. (3)).
-#[derive(Debug, Clone)]
-pub struct LiveHandEnvironment<'m, H> {
-    hand: H,
-    model: &'m HandModel,
-    scratch: Vec<f64>,
-    log_lik: Vec<f64>,
-}
-
-impl<'m, H: Hand> LiveHandEnvironment<'m, H> {
-    /// Wraps `hand`, whose objects are `objects` (checked against the model's:
-    /// a model trained on another object set is an error naming the difference).
-    ///
-    /// Errors also when the hand cannot reach an orientation of the model or its
-    /// contacts have another shape than the model's.
-    pub fn new(hand: H, model: &'m HandModel, objects: &[String]) -> Result<Self> {
-        model.check_objects(objects, "the live hand")?;
-        let wrist = hand.wrist_range();
-        if let Some(o) = (0..model.n_orientations())
-            .find(|&o| !wrist.contains(Degrees(model.orientation_deg(o))))
-        {
-            return Err(ExperimentError::InvalidConfig {
-                field: "live.simulator",
-                reason: format!(
-                    "the live hand cannot reach orientation {} deg (wrist range [{}, {}] deg)",
-                    model.orientation_deg(o),
-                    wrist.min.0,
-                    wrist.max.0
-                ),
-            });
-        }
-        let shape = hand.contact_shape();
-        let (samples, channels) = model.contact_shape();
-        if (shape.samples, shape.channels) != (samples, channels) {
-            return Err(ExperimentError::AxesMismatch {
-                what: "live hand contact samples x channels".into(),
-                expected: samples * channels,
-                found: shape.samples * shape.channels,
-            });
-        }
-        Ok(Self {
-            hand,
-            scratch: vec![0.0; model.scratch_len()],
-            log_lik: vec![0.0; model.n_objects()],
-            model,
-        })
-    }
-
-    /// The wrapped hand.
-    pub fn hand(&self) -> &H {
-        &self.hand
-    }
-
-    /// The wrapped hand, mutably (e.g. to install the object of a trial).
-    pub fn hand_mut(&mut self) -> &mut H {
-        &mut self.hand
-    }
-}
-
-impl<H: Hand> HandEnvironment for LiveHandEnvironment<'_, H> {
-    fn n_actions(&self) -> usize {
-        self.model.n_orientations()
-    }
-
-    fn grasp(&mut self, action: usize) -> Result<Evidence<'_>> {
-        check_action(action, self.model.n_orientations())?;
-        let contact = self
-            .hand
-            .grasp_at(Degrees(self.model.orientation_deg(action)))?;
-        self.model.object_log_lik_into(
-            contact.as_ref(),
-            action,
-            &mut self.scratch,
-            &mut self.log_lik,
-        )?;
-        Ok(Evidence::LogLikelihood(&self.log_lik))
     }
 }

@@ -50,24 +50,25 @@
 mod checks;
 mod config;
 mod environment;
-mod episode;
 mod figures;
-mod model;
 mod montecarlo;
 mod policy;
 mod predictor;
 mod sweep;
 mod tables;
 
+pub use abp_loop::{
+    ActionDecision as HandDecision, ActionEnvironment as HandEnvironment, ActionModel as HandModel,
+    ActionModelKind as ObjectModel, EpisodeLimits, LiveHandEnvironment, check_object_set,
+    run_action_episode as run_hand_episode,
+};
 pub use checks::hand_checks;
 pub use config::{
     HandSweepConfig, InfoGainConfig, IntrinsicConfig, LiveConfig, ResolvedHandSweep,
     SimulatedConfig, hand_thresholds, initial_classes, orientation_axis,
 };
-pub use environment::{HandEnvironment, LiveHandEnvironment, ReplayHandEnvironment};
-pub use episode::{EpisodeLimits, HandDecision, run_hand_episode};
+pub use environment::ReplayHandEnvironment;
 pub use figures::{CONFUSION_THETA, policy_colour};
-pub use model::{HandModel, ObjectModel, check_object_set};
 pub use montecarlo::{
     HandBlock, HandEnvironmentKind, HandSetup, HandStats, LiveHand, ReplaySplit, replay_object,
     run_live, run_simulated,

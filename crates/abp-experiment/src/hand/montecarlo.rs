@@ -20,14 +20,16 @@ use rand::RngExt;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::environment::{HandEnvironment, LiveHandEnvironment, ReplayHandEnvironment};
-use super::episode::{EpisodeLimits, HandDecision, run_hand_episode};
-use super::model::HandModel;
+use super::environment::ReplayHandEnvironment;
 use super::policy::{HandPolicy, PolicyFactory};
 use crate::likelihood_table::LikelihoodTable;
 use crate::observer::SweepObserver;
 use crate::stats::MeanSe;
 use crate::{ExperimentError, Result};
+use abp_loop::{
+    ActionDecision as HandDecision, ActionEnvironment as HandEnvironment, ActionModel as HandModel,
+    ActionScratch, EpisodeLimits, LiveHandEnvironment, run_action_episode,
+};
 
 /// Seed-path key of a replay trial's object.
 const START_KEY: u64 = 0x4841_4E44_5354;
@@ -171,7 +173,7 @@ impl ReplaySplit {
                 count: missing.len(),
                 example: format!(
                     "orientation {} deg, object {:?}",
-                    model.orientation_deg(space.loc_of(c)),
+                    model.action_value(space.loc_of(c)),
                     space.identity().labels[space.id_of(c)]
                 ),
             });
@@ -243,10 +245,10 @@ where
                 (
                     setup.factory.build(policy, theta).ok(),
                     make_env().ok(),
-                    Belief::uniform(space),
+                    ActionScratch::new(Belief::uniform(space)),
                 )
             },
-            |(policy, env, belief), trial| {
+            |(policy, env, scratch), trial| {
                 let (Some(policy), Some(env)) = (policy.as_mut(), env.as_mut()) else {
                     return Err(ExperimentError::Unsupported {
                         what: "a policy or environment that fails to build on a worker".into(),
@@ -255,10 +257,10 @@ where
                 let truth = start(env, trial)?;
                 let mut rng = stream_rng(setup.seed, &[POLICY_KEY, key, trial]);
                 let mut decisions = vec![HandDecision::default(); thresholds.len()];
-                run_hand_episode(
+                run_action_episode(
                     env,
                     policy.as_mut() as &mut dyn ActionPolicy,
-                    belief,
+                    scratch,
                     thresholds,
                     setup.limits,
                     &mut rng,
@@ -348,7 +350,13 @@ pub fn run_live(
 ) -> Result<HandBlock> {
     let model = &*setup.model;
     let n_id = model.n_objects();
-    let make_env = || LiveHandEnvironment::new(hand.sim.clone(), model, &hand.objects);
+    let make_env = || {
+        Ok(LiveHandEnvironment::new(
+            hand.sim.clone(),
+            model,
+            &hand.objects,
+        )?)
+    };
     let start = |env: &mut LiveHandEnvironment<'_, HandSim>, trial: u64| -> Result<usize> {
         let object = (trial % n_id as u64) as usize;
         let repeat = trial / n_id as u64;

@@ -7,8 +7,8 @@ use abp_hw::{Degrees, Hand};
 use abp_policy::ContactPredictor;
 use abp_sim::{HandSim, HandSimParams};
 
-use super::model::HandModel;
 use crate::{ExperimentError, Result};
+use abp_loop::ActionModel as HandModel;
 
 /// Seed-path key of the predictor's re-simulated grasps.
 const RESIM_KEY: u64 = 0x5052_4544_4943;
@@ -25,7 +25,7 @@ pub fn resimulate(
     seed: u64,
 ) -> Result<ContactSet> {
     let labels: Vec<String> = params.objects.iter().map(|o| o.label.clone()).collect();
-    super::model::check_object_set(&space.identity().labels, &labels, "the re-simulating hand")?;
+    abp_loop::check_object_set(&space.identity().labels, &labels, "the re-simulating hand")?;
     let axis = super::config::orientation_axis(space)?;
     let mut sim = HandSim::new(params, derive_seed(seed, &[RESIM_KEY]))?;
     let shape = sim.contact_shape();
@@ -49,7 +49,7 @@ pub fn resimulate(
 /// Errors when an (orientation, object) pair ends up without a row.
 pub fn build_predictor(model: &HandModel, sets: &[&ContactSet]) -> Result<ContactPredictor> {
     let space = model.data_space();
-    let mut builder = ContactPredictor::builder(model.n_orientations(), model.n_objects())?;
+    let mut builder = ContactPredictor::builder(model.n_actions(), model.n_objects())?;
     for set in sets {
         let rows = model.object_rows(set)?;
         for (t, &class) in set.classes().iter().enumerate() {
@@ -64,7 +64,7 @@ pub fn build_predictor(model: &HandModel, sets: &[&ContactSet]) -> Result<Contac
                 count: 1,
                 example: format!(
                     "orientation {} deg, object {:?}",
-                    model.orientation_deg(action),
+                    model.action_value(action),
                     model.identity().labels[class]
                 ),
             }

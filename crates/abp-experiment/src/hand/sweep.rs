@@ -13,8 +13,6 @@ use abp_sim::{Recipe, Simulator};
 use serde::{Deserialize, Serialize};
 
 use super::config::{HandSweepConfig, ResolvedHandSweep};
-use super::episode::EpisodeLimits;
-use super::model::HandModel;
 use super::montecarlo::{
     HandBlock, HandEnvironmentKind, HandSetup, LiveHand, ReplaySplit, run_live, run_simulated,
 };
@@ -28,6 +26,7 @@ use crate::prepare::resolve_dataset;
 use crate::report::Check;
 use crate::solid::SweepOptions;
 use crate::{ExperimentError, Result};
+use abp_loop::{ActionModel as HandModel, EpisodeLimits};
 
 /// Wall-clock figures of a hand sweep (seconds; `None` where no run of this folder computed it).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -288,7 +287,7 @@ pub fn hand_setup(
     HandSetup {
         factory: PolicyFactory {
             belief_space: prepared.model.belief_space().clone(),
-            n_actions: prepared.model.n_orientations(),
+            n_actions: prepared.model.n_actions(),
             initial: c.initial.clone(),
             unvisited: c.unvisited,
             info_gain: c.info_gain.params(),

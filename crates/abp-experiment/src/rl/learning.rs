@@ -24,10 +24,10 @@ use serde::{Deserialize, Serialize};
 use super::arms::ArmSet;
 use super::brute_force::BruteForceMap;
 use crate::environment::ReplayEnvironment;
-use crate::episode::{Decision, EpisodeScratch, run_episode};
 use crate::montecarlo::ReplaySetup;
 use crate::observer::SweepObserver;
 use crate::{ExperimentError, Result};
+use abp_loop::{Decision, EpisodeScratch, run_episode};
 
 const START_KEY: u64 = 0x0052_4c53_5441_5254;
 const CONTACT_KEY: u64 = 0x524c_434f_4e54;

@@ -1,21 +1,24 @@
-//! A robot team composing model + filter + policy over its own tapper backend.
+//! A robot team composing model + filter + policy over its own tapper backend,
+//! driving the perception loop from its own control code with a session.
 //!
 //! `MyRobot` stands in for a team's driver (here it forwards to the simulator;
 //! on a real rig its methods talk to the motion controller and the sensor).
 //! The team collects training data with abp's protocol, trains the histogram
-//! model, then runs the active perception loop with a fixation policy.
+//! model, then runs an online [`TapperSession`] with a fixation policy: the
+//! robot taps, the session answers with the belief and the next move, the
+//! robot executes the move and reports what it executed.
 //!
-//! Run: `cargo run --release -p abp-experiment --example own_backend`
+//! Run: `cargo run --release -p abp-loop --example own_backend`
 
-use abp_experiment::{Decision, EpisodeScratch, TapperEnvironment, run_episode};
-use abp_filter::Belief;
+use std::sync::Arc;
+
 use abp_hw::{CartesianTapper, ContactShape, Position, Workspace};
+use abp_loop::{SessionParams, TapperSession, executed_move};
 use abp_model::{HistogramModel, HistogramParams};
 use abp_policy::{FixationParams, FixationPoint};
 use abp_sim::{Protocol, Recipe, Simulator, TapperSim};
-use rand::SeedableRng;
 
-/// The team's backend: only the four required methods of the trait.
+/// The team's backend: only the required methods of the trait.
 struct MyRobot {
     driver: TapperSim,
 }
@@ -67,32 +70,41 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // 2. Perceive an unknown rod from an unknown starting place, fixating at 8 mm.
     robot.driver.set_object(3)?;
     robot.move_to(&Position::new(&[1.5])?)?;
-    let mut env = TapperEnvironment::new(robot, &model)?;
-    let mut policy = FixationPoint::new(space.location(), &FixationParams::new([8.0], 0.0))?;
-    let mut scratch = EpisodeScratch::new(Belief::uniform(&space));
-    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(1);
-    let thresholds = [0.5, 0.9, 0.99];
-    let mut decisions = [Decision::default(); 3];
-    let mut trajectory = Vec::new();
-    run_episode(
-        &mut env,
-        &mut policy,
-        &mut scratch,
-        &thresholds,
-        50,
-        &mut rng,
-        &mut decisions,
-        Some(&mut trajectory),
-    )?;
-    for (theta, d) in thresholds.iter().zip(&decisions) {
-        println!(
-            "theta_id {theta}: rod {} after {} taps (true rod {})",
-            space.identity().labels[d.identity],
-            d.contacts,
-            space.identity().labels[3]
-        );
+    let policy = FixationPoint::new(space.location(), &FixationParams::new([8.0], 0.0))?;
+    let mut params = SessionParams::new([0.5, 0.9, 0.99]);
+    params.max_contacts = 50;
+    let mut session = TapperSession::new(Arc::new(model), Box::new(policy), params)?;
+
+    // 3. The robot's own control loop.
+    let grid = space.location();
+    let mut path = Vec::new();
+    loop {
+        let contact = robot.tap()?;
+        let step = session.observe(contact.as_ref())?;
+        path.push(grid.axes()[0].class_of(robot.position().as_mm()[0]));
+        for d in &step.decisions {
+            println!(
+                "theta_id {}: rod {} after {} taps (true rod {})",
+                d.threshold,
+                space.identity().labels[d.identity],
+                d.contacts,
+                space.identity().labels[3]
+            );
+        }
+        if step.done {
+            break;
+        }
+        if let Some(requested) = &step.next_move {
+            let before = robot.position();
+            let mut target = before;
+            for (a, axis) in grid.axes().iter().enumerate() {
+                target.as_mm_mut()[a] += requested.deltas()[a] as f64 * axis.step;
+            }
+            let target = robot.workspace().clamp(&target)?;
+            let reached = robot.move_to(&target)?;
+            session.moved(&executed_move(grid, &before, &reached))?;
+        }
     }
-    let path: Vec<usize> = trajectory.iter().map(|s| s.true_location).collect();
     println!("sensor location class per tap: {path:?}");
     Ok(())
 }

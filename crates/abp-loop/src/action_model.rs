@@ -1,35 +1,51 @@
-//! The object measurement model of the hand task: histograms (paper 002 Eqs. (2)-(3))
-//! that score one grasp against each object at the known wrist orientation.
+//! The measurement model of an action-chosen task: histograms ([P002 Eqs. 2-3])
+//! that score one contact against each object at the known action.
+//!
+//! The data set has joint (action, object) classes with exactly one location
+//! axis, the action (a wrist orientation in degrees for the hand of paper 002,
+//! a palpation profile, ...); since the policy chose the action, the belief is
+//! over the objects only ([`ActionModel::belief_space`]).
 
-use abp_core::{ClassSpace, ContactRef, ContactSet, Identity, JointClass};
+use abp_core::{ClassSpace, ContactRef, ContactSet, Identity, JointClass, LocationAxis};
 use abp_model::{HistogramModel, HistogramParams};
 use serde::{Deserialize, Serialize};
 
-use super::config::orientation_axis;
-use crate::{ExperimentError, Result};
+use crate::error::check_len;
+use crate::{LoopError, Result};
 
-/// Which histograms score a grasp (see the [module docs](crate::hand)).
+/// Which histograms score a contact.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ObjectModel {
-    /// One histogram set per (orientation, object) class, trained on the joint
-    /// classes of the hand data set; a grasp at orientation `o` is scored with
-    /// the 6 object entries of the joint log-likelihood row at location `o`.
-    /// The default: the orientation is known, so only its histograms apply.
+pub enum ActionModelKind {
+    /// One histogram set per (action, object) class, trained on the joint
+    /// classes of the data set; a contact at action `a` is scored with the
+    /// object entries of the joint log-likelihood row at location `a`. The
+    /// default: the action is known, so only its histograms apply.
     #[default]
     PerOrientation,
-    /// One histogram set per object, trained on the grasps of every
-    /// orientation pooled (paper 002 Eqs. (2)-(3) read literally: classes are objects).
+    /// One histogram set per object, trained on the contacts of every action
+    /// pooled ([P002 Eqs. 2-3] read literally: classes are objects).
     PerObject,
+}
+
+/// The action axis of `space`: errors unless it has exactly one location axis.
+pub fn action_axis(space: &ClassSpace) -> Result<&LocationAxis> {
+    match space.location().axes() {
+        [axis] => Ok(axis),
+        axes => Err(LoopError::NotAnActionSpace {
+            reason: format!(
+                "an action-chosen data set has exactly one location axis (the action), found {}",
+                axes.len()
+            ),
+        }),
+    }
 }
 
 /// Errors unless `test` holds the same objects, in the same order, as `model`:
 /// the error names the first difference and where the test objects come from.
 pub fn check_object_set(model: &[String], test: &[String], test_source: &str) -> Result<()> {
-    let differ = |reason: String| ExperimentError::InvalidConfig {
-        field: "objects",
-        reason: format!(
-            "the model was trained on a different object set than {test_source}: {reason}"
-        ),
+    let differ = |difference: String| LoopError::DifferentObjects {
+        source_name: test_source.to_owned(),
+        difference,
     };
     if let Some(k) = (0..model.len().min(test.len())).find(|&k| model[k] != test[k]) {
         return Err(differ(format!(
@@ -55,36 +71,33 @@ pub fn check_object_set(model: &[String], test: &[String], test_source: &str) ->
     Ok(())
 }
 
-/// The trained object model of a hand data set.
-///
-/// The belief is over objects only ([`HandModel::belief_space`], identity-only):
-/// the 'where' (orientation) is the action the policy chose, so it is known.
+/// The trained object model of an action-chosen data set.
 #[derive(Debug, Clone)]
-pub struct HandModel {
-    kind: ObjectModel,
+pub struct ActionModel {
+    kind: ActionModelKind,
     histograms: HistogramModel,
     data_space: ClassSpace,
     belief_space: ClassSpace,
 }
 
-impl HandModel {
+impl ActionModel {
     /// Trains the model of kind `kind` on `train`, labelled with the joint
-    /// (orientation, object) classes of the hand data set `space`.
+    /// (action, object) classes of `space`.
     ///
-    /// Errors: `space` is not a hand space (one orientation axis in degrees),
-    /// bad histogram parameters, or training errors (e.g. a class without grasps).
+    /// Errors: `space` has not exactly one location axis, bad histogram
+    /// parameters, or training errors (e.g. a class without contacts).
     pub fn train(
         space: &ClassSpace,
         train: &ContactSet,
         params: &HistogramParams,
-        kind: ObjectModel,
+        kind: ActionModelKind,
     ) -> Result<Self> {
-        orientation_axis(space)?;
+        action_axis(space)?;
         let valid = params.check()?;
         let belief_space = ClassSpace::identity_only(space.identity().clone())?;
         let histograms = match kind {
-            ObjectModel::PerOrientation => HistogramModel::train(space, train, &valid)?,
-            ObjectModel::PerObject => {
+            ActionModelKind::PerOrientation => HistogramModel::train(space, train, &valid)?,
+            ActionModelKind::PerObject => {
                 let pooled: Vec<JointClass> = train
                     .classes()
                     .iter()
@@ -108,11 +121,11 @@ impl HandModel {
     }
 
     /// The model kind.
-    pub fn kind(&self) -> ObjectModel {
+    pub fn kind(&self) -> ActionModelKind {
         self.kind
     }
 
-    /// The (orientation, object) space of the data set.
+    /// The (action, object) space of the data set.
     pub fn data_space(&self) -> &ClassSpace {
         &self.data_space
     }
@@ -132,14 +145,19 @@ impl HandModel {
         self.data_space.n_id()
     }
 
-    /// Number of orientations (= actions).
-    pub fn n_orientations(&self) -> usize {
+    /// Number of actions.
+    pub fn n_actions(&self) -> usize {
         self.data_space.n_loc()
     }
 
-    /// Wrist orientation of orientation class `o`, degrees.
-    pub fn orientation_deg(&self, o: usize) -> f64 {
-        self.data_space.location().axes()[0].value(o)
+    /// The action axis (name, unit, origin, step).
+    pub fn action_axis(&self) -> &LocationAxis {
+        &self.data_space.location().axes()[0]
+    }
+
+    /// Value of action `a` in the action axis's unit (degrees for the hand).
+    pub fn action_value(&self, a: usize) -> f64 {
+        self.action_axis().value(a)
     }
 
     /// The histograms.
@@ -147,7 +165,7 @@ impl HandModel {
         &self.histograms
     }
 
-    /// Length of the scratch row [`HandModel::object_log_lik_into`] needs.
+    /// Length of the scratch row [`ActionModel::object_log_lik_into`] needs.
     pub fn scratch_len(&self) -> usize {
         self.histograms.n_classes()
     }
@@ -157,43 +175,31 @@ impl HandModel {
         (self.histograms.samples(), self.histograms.channels())
     }
 
-    /// Writes `log P(z | object i)` of a grasp `contact` taken at orientation
-    /// class `orientation` into `out` (one entry per object; paper 002 Eq. (3),
-    /// the mean of `log P(s | c, m)` over samples and motors), using `scratch`
+    /// Writes `log P(z | object i)` of a `contact` taken at action `action`
+    /// into `out` (one entry per object; [P002 Eq. 3], the mean of
+    /// `log P(s | c, m)` over samples and channels), using `scratch`
     /// (`scratch_len()` entries) for the full histogram row. No allocation.
     pub fn object_log_lik_into(
         &self,
         contact: ContactRef<'_>,
-        orientation: usize,
+        action: usize,
         scratch: &mut [f64],
         out: &mut [f64],
     ) -> Result<()> {
         let n_id = self.n_objects();
-        if orientation >= self.n_orientations() {
-            return Err(ExperimentError::AxesMismatch {
-                what: format!("orientation class {orientation}"),
-                expected: self.n_orientations(),
-                found: orientation + 1,
-            });
-        }
-        if out.len() != n_id {
-            return Err(ExperimentError::AxesMismatch {
-                what: "object log-likelihood row".into(),
-                expected: n_id,
-                found: out.len(),
-            });
-        }
+        crate::environment::check_action(action, self.n_actions())?;
+        check_len("object log-likelihood row", n_id, out.len())?;
         self.histograms.log_likelihood_into(contact, scratch)?;
         let from = match self.kind {
-            ObjectModel::PerOrientation => orientation * n_id,
-            ObjectModel::PerObject => 0,
+            ActionModelKind::PerOrientation => action * n_id,
+            ActionModelKind::PerObject => 0,
         };
         out.copy_from_slice(&scratch[from..from + n_id]);
         Ok(())
     }
 
     /// The object log-likelihood row of every contact of `set` (labelled with
-    /// joint classes of the data space), each scored at its own orientation:
+    /// joint classes of the data space), each scored at its own action:
     /// a `[set.len(), n_objects]` matrix.
     pub fn object_rows(&self, set: &ContactSet) -> Result<abp_model::LikelihoodMatrix> {
         let n_id = self.n_objects();
@@ -201,14 +207,14 @@ impl HandModel {
         let mut data = vec![0.0; set.len() * n_id];
         for ((contact, class), out) in set.iter().zip(data.chunks_exact_mut(n_id)) {
             if class.0 >= self.data_space.len() {
-                return Err(ExperimentError::AxesMismatch {
-                    what: format!("joint class {}", class.0),
+                return Err(LoopError::LengthMismatch {
+                    what: format!("joint classes (class {} of the contact set)", class.0),
                     expected: self.data_space.len(),
                     found: class.0 + 1,
                 });
             }
-            let o = self.data_space.loc_of(class);
-            self.object_log_lik_into(contact, o, &mut scratch, out)?;
+            let a = self.data_space.loc_of(class);
+            self.object_log_lik_into(contact, a, &mut scratch, out)?;
         }
         Ok(abp_model::LikelihoodMatrix::new(set.len(), n_id, data)?)
     }
