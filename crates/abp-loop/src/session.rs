@@ -30,7 +30,7 @@ use crate::thresholds::check_thresholds;
 use crate::{ActionModel, Evidence, LoopError, Result};
 
 /// Seed-path key of a session's policy stream.
-const SESSION_KEY: u64 = 0x5345_5353_494f_4e;
+const SESSION_KEY: u64 = 0x0053_4553_5349_4f4e;
 
 /// How a session decides and when it gives up.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -321,7 +321,7 @@ impl TapperSession {
                 .request_move(&mut *self.policy, &mut self.rng)?;
             (!requested.is_zero()).then_some(requested)
         };
-        self.pending = next_move.clone();
+        self.pending = next_move;
         Ok(TapperStep {
             contacts,
             identity_marginal: self.scratch.identity_marginal().to_vec(),
