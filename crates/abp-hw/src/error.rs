@@ -2,6 +2,37 @@
 
 use abp_core::CoreError;
 
+/// A driver's own error (an I/O error, a fieldbus or ROS error, ...), kept as
+/// the `source()` of an [`HwError`] so that the chain reaches the caller.
+/// Cheap to clone (shared); two are equal when they are the same error value.
+#[derive(Debug, Clone)]
+pub struct DriverError(std::sync::Arc<dyn std::error::Error + Send + Sync>);
+
+impl DriverError {
+    /// Wraps a driver's error.
+    pub fn new(error: impl std::error::Error + Send + Sync + 'static) -> Self {
+        Self(std::sync::Arc::new(error))
+    }
+}
+
+impl std::fmt::Display for DriverError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for DriverError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&*self.0)
+    }
+}
+
+impl PartialEq for DriverError {
+    fn eq(&self, other: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
 /// Errors raised by tappers, hands, object changers and data-collection protocols.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -47,16 +78,35 @@ pub enum HwError {
         reason: String,
     },
     /// The device did not answer in time.
-    #[error("device timed out after {after_ms} ms")]
+    #[error("device `{device}` timed out after {after_ms} ms")]
     Timeout {
+        /// Device name.
+        device: String,
         /// Time waited, in milliseconds.
         after_ms: u64,
+        /// The driver's own error, when it gave one (kept as the source).
+        #[source]
+        cause: Option<DriverError>,
     },
     /// The device is not connected (or the link dropped).
     #[error("device `{device}` is disconnected")]
     Disconnected {
         /// Device name.
         device: String,
+        /// The driver's own error (socket, serial port, fieldbus), kept as the source.
+        #[source]
+        cause: Option<DriverError>,
+    },
+    /// Any other failure of a driver, with the driver's own error as the source.
+    #[error("device `{device}`: {what}")]
+    Driver {
+        /// Device name.
+        device: String,
+        /// What the backend was doing, e.g. "reading the taxels".
+        what: String,
+        /// The driver's own error.
+        #[source]
+        cause: DriverError,
     },
     /// A hand closed fully without touching anything.
     #[error("device `{device}` closed without detecting a contact")]
@@ -131,3 +181,34 @@ pub enum HwError {
 
 /// Result alias of `abp-hw`.
 pub type Result<T, E = HwError> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::error::Error;
+
+    #[test]
+    fn driver_errors_keep_their_source_chain() {
+        let io = std::io::Error::new(std::io::ErrorKind::ConnectionReset, "link reset by peer");
+        let e = HwError::Disconnected {
+            device: "ur5".into(),
+            cause: Some(DriverError::new(io)),
+        };
+        assert_eq!(e.to_string(), "device `ur5` is disconnected");
+        let mut chain = Vec::new();
+        let mut next = e.source();
+        while let Some(s) = next {
+            chain.push(s.to_string());
+            next = s.source();
+        }
+        assert!(chain.iter().any(|m| m == "link reset by peer"), "{chain:?}");
+        assert_eq!(e.clone(), e);
+        let timeout = HwError::Timeout {
+            device: "skin".into(),
+            after_ms: 50,
+            cause: None,
+        };
+        assert!(timeout.source().is_none());
+        assert!(timeout.to_string().contains("`skin` timed out after 50 ms"));
+    }
+}

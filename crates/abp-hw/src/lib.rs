@@ -12,7 +12,7 @@ pub mod conformance;
 pub mod protocol;
 
 pub use doubles::{GraspRecord, ScriptedHand, ScriptedTapper, TapRecord};
-pub use error::{HwError, Result};
+pub use error::{DriverError, HwError, Result};
 pub use hand::{HAND_CHANNELS, Hand, hand_channel};
 pub use position::Position;
 pub use protocol::{HandProtocol, ObjectChanger, SweepAxis, SweepProtocol};

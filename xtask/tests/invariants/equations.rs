@@ -20,9 +20,7 @@ fn tags(text: &str) -> Vec<(u32, u32)> {
         let Ok(paper) = paper[1..].parse::<u32>() else {
             continue;
         };
-        let numbers = eq
-            .strip_prefix("Eqs. ")
-            .or_else(|| eq.strip_prefix("Eq. "));
+        let numbers = eq.strip_prefix("Eqs. ").or_else(|| eq.strip_prefix("Eq. "));
         let Some(numbers) = numbers else { continue };
         let bounds: Vec<u32> = numbers.split('-').filter_map(|n| n.parse().ok()).collect();
         match bounds[..] {
@@ -40,7 +38,10 @@ fn rows() -> Vec<((u32, u32), Vec<String>)> {
     doc.lines()
         .filter(|l| l.starts_with("| `[P"))
         .map(|l| {
-            let cells: Vec<&str> = l.split('|').map(str::trim).collect();
+            // `\|` is a pipe inside a cell (a conditional probability), not a column break.
+            let row = l.replace("\\|", "/");
+            let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+            assert_eq!(cells.len(), 6, "a row has four columns: {l}");
             let tag = tags(cells[1]);
             assert_eq!(tag.len(), 1, "a row is one equation: {l}");
             let names = cells[4]
@@ -79,12 +80,10 @@ fn sources() -> Vec<std::path::PathBuf> {
 
 #[test]
 fn tag_parsing_expands_ranges() {
-    assert_eq!(tags("see [P000 Eq. 7] and [P002 Eqs. 7-9]."), [
-        (0, 7),
-        (2, 7),
-        (2, 8),
-        (2, 9)
-    ]);
+    assert_eq!(
+        tags("see [P000 Eq. 7] and [P002 Eqs. 7-9]."),
+        [(0, 7), (2, 7), (2, 8), (2, 9)]
+    );
     assert!(tags("[P000] [not a tag] [P1 Eq. x]").is_empty());
 }
 
@@ -125,14 +124,19 @@ fn every_row_names_functions_that_exist() {
                 None => (None, name.as_str()),
             };
             assert!(
-                code.contains(&format!("fn {function}(")) || code.contains(&format!("fn {function}<")),
+                code.contains(&format!("fn {function}("))
+                    || code.contains(&format!("fn {function}<")),
                 "[P00{paper} Eq. {eq}] names `{name}`, but no `fn {function}` exists"
             );
             if let Some(owner) = owner {
-                let defined = ["struct", "enum", "trait"]
-                    .iter()
-                    .any(|kind| code.contains(&format!("{kind} {owner} ")) || code.contains(&format!("{kind} {owner}<")));
-                assert!(defined, "[P00{paper} Eq. {eq}] names `{name}`, but `{owner}` is not defined");
+                let defined = ["struct", "enum", "trait"].iter().any(|kind| {
+                    code.contains(&format!("{kind} {owner} "))
+                        || code.contains(&format!("{kind} {owner}<"))
+                });
+                assert!(
+                    defined,
+                    "[P00{paper} Eq. {eq}] names `{name}`, but `{owner}` is not defined"
+                );
             }
         }
     }
