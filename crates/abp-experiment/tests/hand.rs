@@ -3,11 +3,10 @@
 //! threshold episode, the closed-form stop rule, resume, and clear errors for
 //! bad input.
 
-mod common;
-
 use std::path::Path;
 use std::sync::atomic::Ordering;
 
+use crate::common::count::Count;
 use abp_core::ClassSpace;
 use abp_experiment::config::DatasetSource;
 use abp_experiment::hand::{
@@ -17,7 +16,6 @@ use abp_experiment::hand::{
 use abp_experiment::solid::SweepOptions;
 use abp_experiment::{ExperimentError, Silent};
 use abp_sim::HandSimParams;
-use common::count::Count;
 
 fn small_config() -> HandSweepConfig {
     let mut c = HandSweepConfig {

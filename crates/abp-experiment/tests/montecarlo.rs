@@ -1,8 +1,6 @@
 //! Monte Carlo engine: determinism across thread counts and exact sharing of one
 //! trajectory across every identity threshold.
 
-mod common;
-
 use abp_experiment::config::Steering;
 use abp_experiment::montecarlo::{MonteCarloParams, run_steering};
 use abp_experiment::prepare_replay;
@@ -21,8 +19,8 @@ fn params(theta_id: Vec<f64>) -> MonteCarloParams {
 
 fn setup() -> (tempfile::TempDir, abp_experiment::Prepared) {
     let dir = tempfile::tempdir().unwrap();
-    common::write(
-        &common::synthetic(&[(8, 1.0), (4, 0.5)], 3, 6, 5),
+    crate::common::write(
+        &crate::common::synthetic(&[(8, 1.0), (4, 0.5)], 3, 6, 5),
         dir.path(),
     );
     let prepared = prepare_replay(dir.path(), &HistogramParams::default()).unwrap();

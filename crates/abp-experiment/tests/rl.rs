@@ -2,11 +2,10 @@
 //! thread counts, brute-force optimum selection, reproducible pull sequences,
 //! resume, and clear errors for bad input.
 
-mod common;
-
 use std::path::Path;
 use std::sync::atomic::Ordering;
 
+use crate::common::count::Count;
 use abp_bandit::{BanditError, LearnerSpec, RiskReward};
 use abp_experiment::config::DatasetSource;
 use abp_experiment::rl::{
@@ -16,11 +15,10 @@ use abp_experiment::rl::{
 use abp_experiment::solid::SweepOptions;
 use abp_experiment::{ExperimentError, MeanSe, Silent, prepare_replay};
 use abp_model::HistogramParams;
-use common::count::Count;
 
 fn dataset() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
-    common::write(&common::synthetic(&[(8, 1.0)], 3, 6, 5), dir.path());
+    crate::common::write(&crate::common::synthetic(&[(8, 1.0)], 3, 6, 5), dir.path());
     dir
 }
 
@@ -443,7 +441,7 @@ fn bad_input_is_a_clear_error() {
     assert_eq!(field_of(&with(&|c| c.max_contacts = 0)), "max_contacts");
     // A dataset without location axes cannot host the arms.
     let flat = tempfile::tempdir().unwrap();
-    common::write(&common::synthetic(&[], 3, 6, 5), flat.path());
+    crate::common::write(&crate::common::synthetic(&[], 3, 6, 5), flat.path());
     let prepared = prepare_replay(flat.path(), &HistogramParams::default()).unwrap();
     assert!(matches!(
         base.resolve(&prepared.setup.space),

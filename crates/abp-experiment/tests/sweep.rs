@@ -1,7 +1,5 @@
 //! The SOLID sweep driver: output folder, resume, shards and merge, config errors.
 
-mod common;
-
 use std::fs;
 use std::path::Path;
 
@@ -37,7 +35,10 @@ fn options(out: &Path) -> SweepOptions {
 }
 
 fn dataset(dir: &Path) {
-    common::write(&common::synthetic(&[(8, 1.0), (4, 0.5)], 3, 5, 9), dir);
+    crate::common::write(
+        &crate::common::synthetic(&[(8, 1.0), (4, 0.5)], 3, 5, 9),
+        dir,
+    );
 }
 
 #[test]
@@ -202,7 +203,7 @@ fn bad_configs_are_rejected_with_the_field() {
 fn a_dataset_without_location_axes_runs_as_a_passive_identity_task() {
     let tmp = tempfile::tempdir().unwrap();
     let data = tmp.path().join("data");
-    common::write(&common::synthetic(&[], 3, 20, 4), &data);
+    crate::common::write(&crate::common::synthetic(&[], 3, 20, 4), &data);
     let c = SolidSweepConfig {
         dataset: DatasetSource::Dir(data.clone()),
         theta_id: Some(vec![0.5, 0.9]),
@@ -228,7 +229,7 @@ fn a_dataset_without_location_axes_runs_as_a_passive_identity_task() {
 fn a_test_split_missing_a_class_is_rejected() {
     let tmp = tempfile::tempdir().unwrap();
     let data = tmp.path().join("data");
-    let mut d = common::synthetic(&[(3, 1.0)], 2, 4, 4);
+    let mut d = crate::common::synthetic(&[(3, 1.0)], 2, 4, 4);
     // Keep only test contacts of classes other than joint class 0.
     let keep: Vec<usize> = (0..d.test.len())
         .filter(|&t| d.test.class(t).0 != 0)
@@ -238,7 +239,7 @@ fn a_test_split_missing_a_class_is_rejected() {
         test.push(d.test.contact(t), d.test.class(t)).unwrap();
     }
     d.test = test;
-    common::write(&d, &data);
+    crate::common::write(&d, &data);
     let c = SolidSweepConfig {
         dataset: DatasetSource::Dir(data),
         trials: Some(10),

@@ -1,0 +1,10 @@
+//! The integration tests of abp-experiment, one binary so that plotters, faer
+//! and rayon are linked once (`autotests = false` in Cargo.toml: a new test
+//! file is a module here, not a binary of its own).
+
+mod common;
+mod dataset_report;
+mod hand;
+mod montecarlo;
+mod rl;
+mod sweep;
