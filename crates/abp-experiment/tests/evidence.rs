@@ -1,8 +1,6 @@
 //! A sweep judged over several run seeds: one ordinary folder per run, the same
 //! results as the single runs, and an evidence report that counts them.
 
-mod common;
-
 use std::fs;
 use std::path::Path;
 
@@ -41,7 +39,10 @@ fn options(out: &Path) -> SweepOptions {
 fn repeats_run_every_seed_as_its_own_sweep_and_count_the_findings() {
     let tmp = tempfile::tempdir().unwrap();
     let data = tmp.path().join("data");
-    common::write(&common::synthetic(&[(8, 1.0), (4, 0.5)], 3, 5, 9), &data);
+    crate::common::write(
+        &crate::common::synthetic(&[(8, 1.0), (4, 0.5)], 3, 5, 9),
+        &data,
+    );
     let out = tmp.path().join("out");
     let plan = RepeatPlan {
         recordings: 1,

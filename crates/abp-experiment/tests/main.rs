@@ -4,6 +4,7 @@
 
 mod common;
 mod dataset_report;
+mod evidence;
 mod hand;
 mod montecarlo;
 mod rl;
