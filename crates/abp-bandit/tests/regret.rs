@@ -2,19 +2,17 @@
 //! threshold x fixation bowls (13 x 16 arms, 5,000 pulls); the full table is the
 //! `regret_table` example.
 
-mod support;
-
+use crate::support::Bowl;
 use abp_bandit::{
     GridGpUcbParams, Learner, LearnerSpec, OptimisticGreedyParams, RiskReward, best_mean,
 };
-use support::Bowl;
 
 fn mean_regret(spec: LearnerSpec, bowl: &Bowl, seeds: std::ops::Range<u64>) -> f64 {
     let n = (seeds.end - seeds.start) as f64;
     seeds
         .map(|seed| {
             let mut learner = spec.build(bowl.grid).unwrap();
-            support::run(&mut learner, bowl, 5000, seed).regret
+            crate::support::run(&mut learner, bowl, 5000, seed).regret
         })
         .sum::<f64>()
         / n
@@ -59,7 +57,7 @@ fn greedy_converges_near_the_best_arm() {
     // Paper 001 Fig. 6: the greedy learner ends near the optimum (in reward, not necessarily the arm).
     let bowl = Bowl::new(RiskReward::default());
     let mut learner = LearnerSpec::default().build(bowl.grid).unwrap();
-    support::run(&mut learner, &bowl, 5000, 7);
+    crate::support::run(&mut learner, &bowl, 5000, 7);
     let (_, best) = bowl.best();
     assert!(best - bowl.means[learner.best_arm()] < 0.2);
 }
