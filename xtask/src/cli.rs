@@ -84,6 +84,9 @@ pub(crate) struct SweepArgs {
     /// Skip configurations already finished in --out.
     #[arg(long)]
     pub(crate) resume: bool,
+    /// Move whatever else --out holds aside (to <out>.old-<n>) instead of refusing.
+    #[arg(long)]
+    pub(crate) force: bool,
     /// Run only shard I of N (I/N, 0-based).
     #[arg(long)]
     pub(crate) shard: Option<String>,
@@ -104,6 +107,9 @@ pub(crate) enum SweepSub {
         /// Merged output folder.
         #[arg(long)]
         out: PathBuf,
+        /// Move whatever else --out holds aside (to <out>.old-<n>) instead of refusing.
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -142,6 +148,9 @@ pub(crate) enum DatasetCommand {
         /// Output folder (default datasets/build/<name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Move whatever --out holds aside (to <out>.old-<n>) when it is not a dataset.
+        #[arg(long)]
+        force: bool,
     },
     /// Write SVG figures (paper 000 Figs. 3-4) and the single-contact accuracy per location.
     Report {

@@ -65,7 +65,12 @@ pub(crate) fn run(args: DatasetArgs) -> anyhow::Result<()> {
             );
             Ok(())
         }
-        DatasetCommand::Build { name, all, out } => {
+        DatasetCommand::Build {
+            name,
+            all,
+            out,
+            force,
+        } => {
             let names: Vec<String> = match (name, all) {
                 (Some(n), false) => vec![n],
                 (None, true) => Recipe::builtin_names()
@@ -91,8 +96,12 @@ pub(crate) fn run(args: DatasetArgs) -> anyhow::Result<()> {
                 let dir = out.clone().unwrap_or_else(|| {
                     abp_experiment::builtin_dir(&workspace_root().join("datasets"), &stem)
                 });
+                // The folder rule of abp_experiment::output: a dataset folder is rebuilt,
+                // anything else (a sweep, user files) is refused unless --force moves it aside.
+                let lock = abp_experiment::output::claim_dataset_output(&dir, force)?;
                 let start = std::time::Instant::now();
                 let dataset = recipe.build_into(&dir, TapDtype::F32)?;
+                drop(lock);
                 println!(
                     "built {stem}: {} train + {} test contacts, {} joint classes -> {} ({:.1} s)",
                     dataset.train.len(),

@@ -79,6 +79,7 @@ fn sweep_options(args: &SweepArgs, name: &str, shard: Option<Shard>) -> SweepOpt
             .clone()
             .unwrap_or_else(|| workspace_root().join("results").join(name)),
         resume: args.resume,
+        force: args.force,
         shard,
         threads: args.threads,
         git_revision: git_revision(),
@@ -190,8 +191,8 @@ fn solid_config(
 }
 
 pub(crate) fn run(args: SweepArgs) -> anyhow::Result<()> {
-    if let Some(SweepSub::Merge { dirs, out }) = &args.sub {
-        let outcome = merge_solid(dirs, out)?;
+    if let Some(SweepSub::Merge { dirs, out, force }) = &args.sub {
+        let outcome = merge_solid(dirs, out, *force)?;
         println!(
             "merged {} shard folder(s) into {}",
             dirs.len(),
@@ -229,6 +230,7 @@ pub(crate) fn run(args: SweepArgs) -> anyhow::Result<()> {
 }
 
 pub(crate) fn bench(args: BenchArgs) -> anyhow::Result<()> {
+    abp_experiment::limits::check_threads(args.threads)?;
     let out = workspace_root().join("results").join("bench-solid");
     if out.exists() {
         std::fs::remove_dir_all(&out)?;
@@ -240,6 +242,7 @@ pub(crate) fn bench(args: BenchArgs) -> anyhow::Result<()> {
     let options = SweepOptions {
         out,
         resume: false,
+        force: false,
         shard: None,
         threads: args.threads,
         git_revision: git_revision(),

@@ -46,13 +46,16 @@ pub(crate) fn write_file(
     Ok(())
 }
 
-/// Whether an existing `dir` may be replaced: it is an empty directory or holds a manifest.
+/// Whether an existing `dir` may be replaced: it is an empty directory or holds a
+/// dataset manifest (a sweep's `manifest.ron` or any other file of that name is not one).
 fn replaceable(dir: &Path) -> Result<bool> {
     if !dir.is_dir() {
         return Ok(false);
     }
-    if dir.join(MANIFEST_FILE).is_file() {
-        return Ok(true);
+    let manifest = dir.join(MANIFEST_FILE);
+    if manifest.is_file() {
+        return Ok(std::fs::read_to_string(&manifest)
+            .is_ok_and(|text| crate::Manifest::from_ron(&text, &manifest).is_ok()));
     }
     let mut entries = fs::read_dir(dir).map_err(|e| DataError::io(dir, "list", e))?;
     Ok(entries.next().is_none())
@@ -139,18 +142,37 @@ mod tests {
         );
     }
 
+    /// A dataset manifest (parsed, not checked, by [`replaceable`]).
+    const OLD: &str = r#"(name: "old", channels: 1, samples: 1, sample_rate_hz: 1.0, location: [], identity: (name: "id", unit: None, labels: ["a"], values: None))"#;
+
+    #[test]
+    fn a_folder_whose_manifest_is_not_a_dataset_is_not_replaced() {
+        let root = tempfile::tempdir().unwrap();
+        let out = root.path().join("sweep");
+        fs::create_dir(&out).unwrap();
+        let sweep = "(\n    kind: \"solid\",\n)";
+        fs::write(out.join(MANIFEST_FILE), sweep).unwrap();
+        let err = write_dir(&out, |_| Ok(())).unwrap_err();
+        assert!(matches!(err, DataError::OutputNotDataset { .. }), "{err}");
+        assert_eq!(fs::read_to_string(out.join(MANIFEST_FILE)).unwrap(), sweep);
+        fs::remove_file(out.join(MANIFEST_FILE)).unwrap();
+        fs::create_dir(out.join(MANIFEST_FILE)).unwrap();
+        assert!(write_dir(&out, |_| Ok(())).is_err());
+        assert!(out.join(MANIFEST_FILE).is_dir());
+    }
+
     #[test]
     fn failed_dir_write_keeps_the_old_dir_and_no_temp() {
         let root = tempfile::tempdir().unwrap();
         let out = root.path().join("ds");
         fs::create_dir(&out).unwrap();
-        fs::write(out.join(MANIFEST_FILE), "old").unwrap();
+        fs::write(out.join(MANIFEST_FILE), OLD).unwrap();
         let err = write_dir(&out, |tmp| {
             fs::write(tmp.join(MANIFEST_FILE), "half").unwrap();
             Err(DataError::OutputNotDataset { file: "x".into() })
         });
         assert!(err.is_err());
-        assert_eq!(fs::read_to_string(out.join(MANIFEST_FILE)).unwrap(), "old");
+        assert_eq!(fs::read_to_string(out.join(MANIFEST_FILE)).unwrap(), OLD);
         assert_eq!(
             fs::read_dir(root.path()).unwrap().count(),
             1,

@@ -42,6 +42,7 @@ pub fn checksum(dir: &Path) -> Result<String> {
     let mut buf = vec![0u8; 1 << 16];
     for rel in CHECKSUM_FILES {
         let path = dir.join(rel);
+        DataError::check_regular(&path)?;
         let mut file = File::open(&path).map_err(|e| DataError::io(&path, "open", e))?;
         let len = file
             .metadata()

@@ -257,6 +257,25 @@ pub enum DataError {
         /// The output directory.
         file: PathBuf,
     },
+    /// A dataset file is not a regular file (a FIFO, device, directory, socket); it
+    /// is refused without being opened for reading (a FIFO would block forever).
+    #[error("{}: is {found}, not a regular file; a dataset file must be a regular file", file.display())]
+    NotAFile {
+        /// The path.
+        file: PathBuf,
+        /// What it is, e.g. `a named pipe (FIFO)`.
+        found: &'static str,
+    },
+    /// An array declares more values than can be held in memory.
+    #[error("{}: declares {values} values ({bytes} bytes), which cannot be allocated", file.display())]
+    TooLarge {
+        /// The file.
+        file: PathBuf,
+        /// Values declared.
+        values: u64,
+        /// Bytes they would take.
+        bytes: u128,
+    },
     /// A shape and a data length disagree when writing an array.
     #[error("{}: shape {shape:?} asks for {expected} values, {found} given", file.display())]
     DataLength {
@@ -302,10 +321,48 @@ impl DataError {
             | EmptyClass { file, .. }
             | ContactShape { file, .. }
             | OutputNotDataset { file }
+            | NotAFile { file, .. }
+            | TooLarge { file, .. }
             | DataLength { file, .. } => Some(file),
             LengthMismatch { taps_file, .. } => Some(taps_file),
             Core(_) => None,
         }
+    }
+
+    /// Refuses `path` unless it is a regular file (following symlinks), without opening it.
+    pub(crate) fn check_regular(path: &std::path::Path) -> crate::Result<()> {
+        let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound if path.ends_with(crate::MANIFEST_FILE) => {
+                DataError::ManifestMissing {
+                    file: path.to_path_buf(),
+                }
+            }
+            _ => DataError::io(path, "open", e),
+        })?;
+        if meta.is_file() {
+            return Ok(());
+        }
+        let t = meta.file_type();
+        let mut found = if t.is_dir() {
+            "a directory"
+        } else {
+            "not a regular file"
+        };
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::FileTypeExt;
+            if t.is_fifo() {
+                found = "a named pipe (FIFO)";
+            } else if t.is_char_device() || t.is_block_device() {
+                found = "a device";
+            } else if t.is_socket() {
+                found = "a socket";
+            }
+        }
+        Err(DataError::NotAFile {
+            file: path.to_path_buf(),
+            found,
+        })
     }
 
     pub(crate) fn io(file: impl Into<PathBuf>, op: &'static str, source: std::io::Error) -> Self {

@@ -154,6 +154,7 @@ pub fn inspect(dir: &Path) -> InspectReport {
 
 /// Parses the manifest without checking its values.
 fn read_manifest(file: &Path) -> crate::Result<Manifest> {
+    DataError::check_regular(file)?;
     let text = std::fs::read_to_string(file).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => DataError::ManifestMissing {
             file: file.to_path_buf(),

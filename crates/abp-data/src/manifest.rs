@@ -112,6 +112,8 @@ impl Manifest {
     /// Parses manifest text; errors (with RON line and column) name `file`. Does not check
     /// field values: see [`Manifest::check`].
     pub fn from_ron(text: &str, file: &Path) -> Result<Self> {
+        // A UTF-8 byte-order mark (some editors write one) is not part of the RON.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         ron::from_str(text).map_err(|e| DataError::ManifestParse {
             file: file.to_path_buf(),
             line: e.span.start.line,
@@ -138,6 +140,7 @@ impl Manifest {
         } else {
             path.to_path_buf()
         };
+        DataError::check_regular(&file)?;
         let text = std::fs::read_to_string(&file).map_err(|e| match e.kind() {
             std::io::ErrorKind::NotFound => DataError::ManifestMissing { file: file.clone() },
             _ => DataError::io(&file, "read", e),

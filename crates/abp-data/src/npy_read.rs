@@ -73,6 +73,7 @@ impl OpenNpy {
             file: file.clone(),
             reason,
         };
+        DataError::check_regular(path)?;
         let handle = File::open(path).map_err(|e| DataError::io(path, "open", e))?;
         let len = handle
             .metadata()
@@ -201,7 +202,15 @@ impl OpenNpy {
                 file: file.clone(),
                 reason: e.to_string(),
             })?;
-        let mut out = Vec::with_capacity(n);
+        let mut out = Vec::new();
+        // A file may really be this large (a sparse file declaring 10^9 rows): refuse
+        // what cannot be allocated instead of aborting.
+        out.try_reserve_exact(n)
+            .map_err(|_| DataError::TooLarge {
+                file: file.clone(),
+                values: n as u64,
+                bytes: n as u128 * std::mem::size_of::<U>() as u128,
+            })?;
         for value in data {
             out.push(conv(
                 value.map_err(|e| DataError::io(&file, "read data of", e))?,

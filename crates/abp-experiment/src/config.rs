@@ -46,10 +46,10 @@ pub fn paper_thresholds() -> Vec<f64> {
 /// | `theta_loc` | same list plus `1` (passive) | location thresholds, Eq. (8), noise-free fixation | each in `[0, 1]` |
 /// | `sigma` | `[1, 2, 3, 4]` | fixation noise (class units), fully active (`theta_loc = 0`) | each `>= 0` |
 /// | `fixation` | x centre, y one quarter up (paper: 10 mm, 1.0 mm) | fixation point `x_fix`, Eq. (9), physical units | inside the grid |
-/// | `trials` | `5000` | Monte Carlo trials per configuration | `>= 1` |
+/// | `trials` | `5000` | Monte Carlo trials per configuration | `1..=10^8`, estimated memory <= 8 GiB |
 /// | `seed` | `1` | run seed; every stream derives from it | any `u64` |
-/// | `max_contacts` | `100` | contact cap per episode | `>= 1` |
-/// | `trajectories` | `100` | trajectories recorded per configuration (Fig. 7) | `<= trials` |
+/// | `max_contacts` | `100` | contact cap per episode | `1..=10^6` |
+/// | `trajectories` | `100` (at most `trials`) | trajectories recorded per configuration (Fig. 7) | `<= trials` |
 /// | `info_gain` | `false` | also run the information-gain policy | bool |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -292,19 +292,28 @@ impl SolidSweepConfig {
             fixation = Vec::new();
         }
         let trials = self.trials.unwrap_or(5000);
-        if trials == 0 {
-            return Err(ExperimentError::InvalidConfig {
-                field: "trials",
-                reason: "must be at least 1".into(),
-            });
-        }
+        crate::limits::check_count("trials", trials, crate::limits::MAX_TRIALS)?;
         let max_contacts = self.max_contacts.unwrap_or(100);
-        if max_contacts == 0 {
+        if max_contacts == 0 || max_contacts > crate::limits::MAX_CONTACTS {
             return Err(ExperimentError::InvalidConfig {
                 field: "max_contacts",
-                reason: "must be at least 1".into(),
+                reason: format!(
+                    "{max_contacts} is outside 1..={}",
+                    crate::limits::MAX_CONTACTS
+                ),
             });
         }
+        let trajectories = match self.trajectories {
+            Some(t) if t > trials => {
+                return Err(ExperimentError::InvalidConfig {
+                    field: "trajectories",
+                    reason: format!("{t} is more than the {trials} trials"),
+                });
+            }
+            Some(t) => t,
+            None => 100.min(trials),
+        };
+        check_solid_memory(trials, theta_id.len(), trajectories, max_contacts)?;
         Ok(ResolvedSolidSweep {
             dataset: self.dataset.clone(),
             model: self.model,
@@ -314,9 +323,31 @@ impl SolidSweepConfig {
             trials,
             seed: self.seed.unwrap_or(1),
             max_contacts,
-            trajectories: self.trajectories.unwrap_or(100).min(trials),
+            trajectories,
         })
     }
+}
+
+/// Refuses a SOLID sweep whose Monte Carlo would hold more than
+/// [`MEMORY_LIMIT`](crate::limits::MEMORY_LIMIT): every trial's outcome (one
+/// decision per threshold) is held until the configuration is summarised, and
+/// each recorded trajectory holds up to `max_contacts` steps.
+fn check_solid_memory(
+    trials: usize,
+    thresholds: usize,
+    trajectories: usize,
+    max_contacts: u32,
+) -> Result<()> {
+    let per_trial = 96 + thresholds as u128 * std::mem::size_of::<crate::Decision>() as u128;
+    let per_trajectory = 24 * u128::from(max_contacts);
+    let bytes = trials as u128 * per_trial + trajectories as u128 * per_trajectory;
+    crate::limits::check_memory(
+        "trials",
+        bytes,
+        &format!(
+            "{trials} trials x {per_trial} bytes + {trajectories} trajectories x {per_trajectory} bytes"
+        ),
+    )
 }
 
 /// Paper 000 Sec. V-B: "centered horizontally and low down the vertical range"

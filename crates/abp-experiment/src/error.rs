@@ -50,13 +50,41 @@ pub enum ExperimentError {
         /// One missing class, described.
         example: String,
     },
-    /// The output folder holds a different sweep.
-    #[error("{} holds a different sweep ({reason}); choose another --out, or pass --resume with the same configuration", dir.display())]
-    OutputHoldsOtherSweep {
+    /// The output folder holds something this run may not write over.
+    #[error("{}: {what}; {hint}", dir.display())]
+    OutputTaken {
         /// The output folder.
         dir: PathBuf,
+        /// What it holds, in words.
+        what: String,
+        /// What the user can do.
+        hint: String,
+    },
+    /// Another process writes the output folder.
+    #[error("{}: {holder} is writing this folder (lock {}); wait for it to finish or choose another --out", dir.display(), lock.display())]
+    OutputLocked {
+        /// The output folder.
+        dir: PathBuf,
+        /// The lock file.
+        lock: PathBuf,
+        /// The holder, e.g. `process 1234`.
+        holder: String,
+    },
+    /// A part file in the output folder belongs to another run.
+    #[error("{}: this part file belongs to another run ({reason}); the folder mixes runs: move it away or start in a fresh --out", path.display())]
+    ForeignPart {
+        /// The part file.
+        path: PathBuf,
         /// What differs.
         reason: String,
+    },
+    /// Something that must be a regular file is not.
+    #[error("{}: is {found}, not a regular file", path.display())]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+        /// What it is.
+        found: &'static str,
     },
     /// Reading or writing a file failed.
     #[error("{}: {source}", path.display())]

@@ -9,6 +9,7 @@ pub mod figures;
 pub mod hand;
 mod held_out;
 mod likelihood_table;
+pub mod limits;
 pub mod montecarlo;
 mod observer;
 pub mod output;

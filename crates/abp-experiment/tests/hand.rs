@@ -40,6 +40,7 @@ fn options(out: &Path, root: &Path, threads: usize, resume: bool) -> SweepOption
     SweepOptions {
         out: out.to_path_buf(),
         resume,
+        force: false,
         shard: None,
         threads: Some(threads),
         git_revision: None,
@@ -111,7 +112,7 @@ fn sweep_is_identical_for_any_thread_count_writes_every_output_and_resumes() {
     other.seed = 9;
     let e = run_hand_sweep(&other, &options(&a, root.path(), 2, true), &Silent).unwrap_err();
     assert!(
-        matches!(e, ExperimentError::OutputHoldsOtherSweep { .. }),
+        matches!(e, ExperimentError::OutputTaken { .. }),
         "{e}"
     );
     let e = run_hand_sweep(&config, &options(&a, root.path(), 2, false), &Silent).unwrap_err();

@@ -55,6 +55,7 @@ fn options(out: &Path, threads: usize, resume: bool) -> SweepOptions {
     SweepOptions {
         out: out.to_path_buf(),
         resume,
+        force: false,
         shard: None,
         threads: Some(threads),
         git_revision: None,
@@ -134,7 +135,7 @@ fn resume_skips_finished_parts_and_refuses_other_sweeps() {
     // Without --resume a folder holding the sweep is refused.
     assert!(matches!(
         abp_experiment::rl::run_rl_sweep(&config, &options(&dir, 2, false), &Silent),
-        Err(ExperimentError::OutputHoldsOtherSweep { .. })
+        Err(ExperimentError::OutputTaken { .. })
     ));
     // Lose one risk block and the report; resume recomputes only that block.
     std::fs::remove_file(dir.join("parts").join("risk-001.ron")).unwrap();
@@ -154,7 +155,7 @@ fn resume_skips_finished_parts_and_refuses_other_sweeps() {
     other.seed = 99;
     assert!(matches!(
         abp_experiment::rl::run_rl_sweep(&other, &options(&dir, 1, true), &Silent),
-        Err(ExperimentError::OutputHoldsOtherSweep { .. })
+        Err(ExperimentError::OutputTaken { .. })
     ));
 }
 

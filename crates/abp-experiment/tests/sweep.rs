@@ -29,6 +29,7 @@ fn options(out: &Path) -> SweepOptions {
     SweepOptions {
         out: out.to_path_buf(),
         resume: false,
+        force: false,
         shard: None,
         threads: Some(2),
         git_revision: None,
@@ -70,7 +71,7 @@ fn a_sweep_writes_every_output_and_resumes() {
     // Without --resume the folder is refused; with it nothing is rerun and the results are the same.
     let err = run_solid_sweep(&config(&data), &options(&out), &Silent).unwrap_err();
     assert!(
-        matches!(err, ExperimentError::OutputHoldsOtherSweep { .. }),
+        matches!(err, ExperimentError::OutputTaken { .. }),
         "{err}"
     );
     let mut resume = options(&out);
@@ -104,7 +105,7 @@ fn shards_merge_into_the_unsharded_result() {
         assert!(part.results.is_empty());
         dirs.push(dir);
     }
-    let merged = merge_solid(&dirs, &tmp.path().join("merged")).unwrap();
+    let merged = merge_solid(&dirs, &tmp.path().join("merged"), false).unwrap();
     assert_eq!(merged.results, whole.results);
     for f in ["results.csv", "per_location.csv"] {
         assert_eq!(
@@ -114,7 +115,7 @@ fn shards_merge_into_the_unsharded_result() {
         );
     }
     // A missing shard is an error naming the configuration.
-    let err = merge_solid(&dirs[..2], &tmp.path().join("bad")).unwrap_err();
+    let err = merge_solid(&dirs[..2], &tmp.path().join("bad"), false).unwrap_err();
     assert!(err.to_string().contains("configuration"), "{err}");
 }
 

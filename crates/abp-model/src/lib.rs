@@ -12,4 +12,7 @@ mod train;
 pub use error::{ModelError, Result};
 pub use matrix::LikelihoodMatrix;
 pub use model::HistogramModel;
-pub use params::{BinRange, DEFAULT_BINS, DEFAULT_EPSILON, HistogramParams, ValidHistogramParams};
+pub use params::{
+    BinRange, DEFAULT_BINS, DEFAULT_EPSILON, HistogramParams, MAX_BINS, MAX_EPSILON, MAX_MODEL_BYTES,
+    ValidHistogramParams,
+};

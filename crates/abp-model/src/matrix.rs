@@ -11,6 +11,10 @@ use crate::{HistogramModel, ModelError, Result};
 /// `BLOCK_ROWS * channels * bins` values, ~20 MB for 12 channels x 100 bins).
 const BLOCK_ROWS: usize = 2048;
 
+/// Largest scratch of bin counts (bytes): models with very many bins use fewer
+/// rows per block (the default sizes keep `BLOCK_ROWS`).
+const MAX_SCRATCH_BYTES: usize = 256 << 20;
+
 /// A row-major `[rows, cols]` matrix of log-likelihoods: row `t` holds
 /// `log P(z_t | c_n)` of contact `t` for every joint class `n` (class-space order,
 /// location-major).
@@ -93,11 +97,12 @@ impl HistogramModel {
         let table = MatRef::from_row_major_slice(&self.log_table, width, n);
         let par = faer::get_global_parallelism();
 
+        let block_rows = BLOCK_ROWS.min((MAX_SCRATCH_BYTES / (8 * width.max(1))).max(1));
         let mut data = vec![0.0; set.len() * n];
-        let mut counts = vec![0.0; BLOCK_ROWS.min(set.len()) * width];
-        for (block, out) in data.chunks_mut(BLOCK_ROWS * n).enumerate() {
+        let mut counts = vec![0.0; block_rows.min(set.len()) * width];
+        for (block, out) in data.chunks_mut(block_rows * n).enumerate() {
             let rows = out.len() / n;
-            let first = block * BLOCK_ROWS;
+            let first = block * block_rows;
             let counts = &mut counts[..rows * width];
             let values = &set.values()[first * per..(first + rows) * per];
             for (row, contact) in counts.chunks_exact_mut(width).zip(values.chunks_exact(per)) {

@@ -19,6 +19,16 @@ pub const DEFAULT_BINS: usize = 100;
 /// its simulated data set was calibrated with (figures in `docs/simulators.md`).
 pub const DEFAULT_EPSILON: f64 = 1e-10;
 
+/// Largest `bins` accepted (a table of `classes x channels x bins` entries must fit in memory).
+pub const MAX_BINS: usize = 1_000_000;
+
+/// `epsilon` must be below this: a larger regulariser swamps every count (and
+/// `bins * epsilon` would overflow to infinity, giving NaN likelihoods).
+pub const MAX_EPSILON: f64 = 1e6;
+
+/// The most memory a trained model's tables may take (8 GiB).
+pub const MAX_MODEL_BYTES: u128 = 8 << 30;
+
 /// How the bin edges of each channel are chosen from the training split.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub enum BinRange {
@@ -33,8 +43,8 @@ pub enum BinRange {
 ///
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
-/// | `bins` | `100` | equal-width bins per channel, `N_bins` | `>= 2` |
-/// | `epsilon` | `1e-10` | regulariser added to every bin count, `h(b, k) + epsilon` | finite, `> 0` (paper: `<< 1`) |
+/// | `bins` | `100` | equal-width bins per channel, `N_bins` | `2..=1_000_000`, and the model table `classes x channels x bins x 12` bytes at most 8 GiB |
+/// | `epsilon` | `1e-10` | regulariser added to every bin count, `h(b, k) + epsilon` | a normal float in `[2.2e-308, 1e6)` (paper: `<< 1`) |
 /// | `range` | `PerChannel` | bin edges: each channel's own training `[min, max]`, or one `Global` range | `PerChannel`, `Global` |
 ///
 /// In RON every field may be omitted (its default is used); unknown fields are errors:
@@ -63,23 +73,32 @@ impl Default for HistogramParams {
 impl HistogramParams {
     /// Checks the parameters, returning the validated form training takes.
     pub fn check(&self) -> Result<ValidHistogramParams> {
-        if self.bins < 2 {
+        if !(2..=MAX_BINS).contains(&self.bins) {
             return Err(ModelError::InvalidParam {
                 name: "bins",
-                reason: format!("must be at least 2, got {}", self.bins),
+                reason: format!("must be in 2..={MAX_BINS}, got {}", self.bins),
             });
         }
-        if !(self.epsilon.is_finite() && self.epsilon > 0.0) {
+        // Subnormal values underflow every likelihood of an empty bin to zero
+        // (a degenerate belief); values from 1e6 up drown the counts and overflow.
+        if !(self.epsilon.is_finite()
+            && self.epsilon >= f64::MIN_POSITIVE
+            && self.epsilon < MAX_EPSILON)
+        {
             return Err(ModelError::InvalidParam {
                 name: "epsilon",
-                reason: format!("must be finite and > 0, got {}", self.epsilon),
+                reason: format!(
+                    "must be a normal float in [{:e}, {MAX_EPSILON:e}), got {:e}",
+                    f64::MIN_POSITIVE,
+                    self.epsilon
+                ),
             });
         }
         Ok(ValidHistogramParams(*self))
     }
 }
 
-/// Checked [`HistogramParams`]: `bins >= 2`, `epsilon` finite and positive.
+/// Checked [`HistogramParams`]: `2 <= bins <= MAX_BINS`, `epsilon` normal and below `MAX_EPSILON`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ValidHistogramParams(HistogramParams);
 
@@ -120,7 +139,7 @@ mod tests {
 
     #[test]
     fn bad_values_are_rejected_with_the_name() {
-        for bins in [0, 1] {
+        for bins in [0, 1, MAX_BINS + 1, usize::MAX, 4_611_686_018_427_387_904] {
             let err = HistogramParams {
                 bins,
                 ..Default::default()
@@ -132,7 +151,7 @@ mod tests {
                 "{err}"
             );
         }
-        for epsilon in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        for epsilon in [0.0, -1e-3, f64::NAN, f64::INFINITY, 1e308, 1e6, 1e-320] {
             let err = HistogramParams {
                 epsilon,
                 ..Default::default()

@@ -6,6 +6,25 @@ use abp_core::{ClassSpace, ContactSet, JointClass};
 use crate::binning::Binning;
 use crate::{HistogramModel, ModelError, Result, ValidHistogramParams};
 
+/// Refuses a model whose tables (`u32` counts and `f64` log-likelihoods, 12
+/// bytes per class, channel and bin) would overflow `usize` or take more than
+/// [`MAX_MODEL_BYTES`](crate::params::MAX_MODEL_BYTES).
+fn check_table_size(classes: usize, channels: usize, bins: usize) -> Result<()> {
+    let entries = (classes as u128) * (channels as u128) * (bins as u128);
+    let bytes = entries * 12;
+    if usize::try_from(entries).is_err() || bytes > crate::params::MAX_MODEL_BYTES {
+        return Err(ModelError::InvalidParam {
+            name: "bins",
+            reason: format!(
+                "{bins} bins x {channels} channels x {classes} classes need about {:.1} GiB of model tables, above the {} GiB limit",
+                bytes as f64 / f64::from(1u32 << 30),
+                crate::params::MAX_MODEL_BYTES >> 30
+            ),
+        });
+    }
+    Ok(())
+}
+
 impl HistogramModel {
     /// Trains the model on `train`, whose labels are joint classes of `space`.
     ///
@@ -43,6 +62,7 @@ impl HistogramModel {
         }
         let n_classes = space.len();
         let bins = params.bins();
+        check_table_size(n_classes, channels, bins)?;
         let binning = Binning::from_values(bins, channels, train.values(), params.range());
 
         // Counted class-major `[class][channel][bin]` so each contact's increments stay in

@@ -22,7 +22,10 @@ use super::policy::{HandPolicy, PolicyFactory};
 use super::predictor::{build_predictor, resimulate};
 use crate::config::DatasetSource;
 use crate::observer::SweepObserver;
-use crate::output::{OutputDir, SweepIdentity, claim_output, read_ron, write_ron};
+use crate::output::{
+    OutputDir, RunIdentity, SweepIdentity, claim_output, load_part, read_part, write_part,
+    write_ron,
+};
 use crate::pool::build_pool;
 use crate::prepare::resolve_dataset;
 use crate::report::Check;
@@ -66,12 +69,8 @@ pub struct HandManifest {
 }
 
 impl SweepIdentity for HandManifest {
-    fn difference(&self, other: &Self) -> Option<String> {
-        crate::output::identity_difference(
-            (&self.kind, &other.kind),
-            (&self.config, &other.config),
-            (&self.dataset_checksum, &other.dataset_checksum),
-        )
+    fn identity(&self) -> Result<RunIdentity> {
+        RunIdentity::new(&self.kind, &self.config, &self.dataset_checksum, None)
     }
 }
 
@@ -318,6 +317,7 @@ pub fn run_hand_sweep(
             what: "--shard for the hand sweep".into(),
         });
     }
+    options.check()?;
     let prepared = prepare_hand(config, &options.datasets_root)?;
     let resolved = prepared.config.clone();
     let out = OutputDir::new(&options.out);
@@ -333,9 +333,10 @@ pub fn run_hand_sweep(
             ..HandTimings::default()
         },
     };
-    claim_output(&out, &manifest, options.resume)?;
-    if options.resume && out.manifest().exists() {
-        let previous: HandManifest = read_ron(&out.manifest())?;
+    let pool = build_pool(options.threads)?;
+    let identity = manifest.identity()?;
+    let claim = claim_output(&out, &manifest, options.claim_mode())?;
+    if let Some(previous) = claim.previous.clone() {
         manifest.timings = HandTimings {
             prepare_s: prepared.seconds,
             ..previous.timings
@@ -344,18 +345,16 @@ pub fn run_hand_sweep(
     let parts = out.file("parts");
     std::fs::create_dir_all(&parts).map_err(crate::error::io_err(&parts))?;
     write_ron(&out.manifest(), &manifest)?;
-    let pool = build_pool(options.threads)?;
 
     let jobs = jobs(&resolved, prepared.model.n_objects());
     let done: Vec<bool> = jobs
         .iter()
-        .map(|j| {
-            let path = part_path(&out, &j.file);
-            options.resume
-                && path.exists()
-                && read_ron::<HandBlock>(&path).is_ok_and(|b| j.done(&b))
+        .map(|j| -> Result<bool> {
+            Ok(options.resume
+                && read_part::<HandBlock>(&part_path(&out, &j.file), &identity)?
+                    .is_some_and(|b| j.done(&b)))
         })
-        .collect();
+        .collect::<Result<_>>()?;
     let pending: Vec<&Job> = jobs
         .iter()
         .zip(&done)
@@ -411,7 +410,7 @@ pub fn run_hand_sweep(
                 )
             }
         })?;
-        write_ron(&part_path(&out, &job.file), &block)?;
+        write_part(&part_path(&out, &job.file), &identity, &block)?;
         let secs = t0.elapsed().as_secs_f64();
         *env_seconds.entry(job.environment.name()).or_default() += secs;
         manifest.timings.parts_s.insert(job.file.clone(), secs);
@@ -426,8 +425,9 @@ pub fn run_hand_sweep(
     }
     write_ron(&out.manifest(), &manifest)?;
 
-    let results = load_results(&out, &jobs, &resolved)?;
+    let results = load_results(&out, &jobs, &resolved, &identity)?;
     let checks = super::finalize(&out, &manifest, &results)?;
+    drop(claim);
     Ok(HandOutcome {
         out: options.out.clone(),
         timings: manifest.timings.clone(),
@@ -438,7 +438,12 @@ pub fn run_hand_sweep(
 }
 
 /// Reads every part and joins the per-threshold parts into one block per policy.
-fn load_results(out: &OutputDir, jobs: &[Job], config: &ResolvedHandSweep) -> Result<HandResults> {
+fn load_results(
+    out: &OutputDir,
+    jobs: &[Job],
+    config: &ResolvedHandSweep,
+    identity: &RunIdentity,
+) -> Result<HandResults> {
     let mut simulated = Vec::new();
     let mut live = Vec::new();
     for environment in [HandEnvironmentKind::Simulated, HandEnvironmentKind::Live] {
@@ -448,7 +453,7 @@ fn load_results(out: &OutputDir, jobs: &[Job], config: &ResolvedHandSweep) -> Re
                 .iter()
                 .filter(|j| j.environment == environment && j.policy == policy)
             {
-                let part: HandBlock = read_ron(&part_path(out, &job.file))?;
+                let part: HandBlock = load_part(&part_path(out, &job.file), identity)?;
                 match &mut block {
                     None => block = Some(part),
                     Some(b) => {

@@ -346,11 +346,38 @@ fn invalid(field: &'static str, reason: impl Into<String>) -> ExperimentError {
     }
 }
 
+/// A count in `1..=`[`MAX_TRIALS`](crate::limits::MAX_TRIALS).
 fn at_least_one(field: &'static str, v: usize) -> Result<usize> {
-    if v == 0 {
-        return Err(invalid(field, "must be at least 1"));
-    }
+    crate::limits::check_count(field, v, crate::limits::MAX_TRIALS)?;
     Ok(v)
+}
+
+/// Largest `risk_sweep.ratios: Even(count: ...)`.
+pub(crate) const MAX_RATIOS: usize = 10_000;
+
+/// Refuses an RL sweep whose parts would hold more than
+/// [`MEMORY_LIMIT`](crate::limits::MEMORY_LIMIT): the brute-force map holds
+/// every episode's outcome (one decision per threshold) per fixation point,
+/// a learning run's trace 28 bytes per trial, and a block's repeats run (at
+/// most one per worker) at once.
+fn check_rl_memory(r: &ResolvedRlSweep) -> Result<()> {
+    let decision = std::mem::size_of::<crate::Decision>() as u128;
+    let per_episode = 96 + r.arms.theta_id().len() as u128 * decision;
+    let brute = r.episodes as u128 * r.arms.fixation().len() as u128 * per_episode
+        + r.trajectories as u128 * 8 * u128::from(r.max_contacts);
+    let workers = crate::limits::max_threads() as u128;
+    let block = |s: &ResolvedLearningSet| s.trials as u128 * 28 * (s.repeats as u128).min(workers);
+    let learning = r.learning_run.trials as u128 * 28;
+    let bytes = brute + learning + block(&r.risk_sweep).max(block(&r.comparison));
+    crate::limits::check_memory(
+        "brute_force.episodes",
+        bytes,
+        &format!(
+            "{} episodes x {} fixation points x {per_episode} bytes, plus learning traces of 28 bytes per trial",
+            r.episodes,
+            r.arms.fixation().len()
+        ),
+    )
 }
 
 fn check_ratios(field: &'static str, ratios: &[f64]) -> Result<Vec<f64>> {
@@ -409,11 +436,23 @@ impl RlSweepConfig {
         };
         let arms = ArmSet::new(space, &self.theta_id, &fixation)?;
         let max_contacts = self.max_contacts;
-        if max_contacts == 0 {
-            return Err(invalid("max_contacts", "must be at least 1"));
+        if max_contacts == 0 || max_contacts > crate::limits::MAX_CONTACTS {
+            return Err(invalid(
+                "max_contacts",
+                format!(
+                    "{max_contacts} is outside 1..={}",
+                    crate::limits::MAX_CONTACTS
+                ),
+            ));
         }
         let bf = &self.brute_force;
         let episodes = at_least_one("brute_force.episodes", bf.episodes)?;
+        if bf.trajectories > episodes {
+            return Err(invalid(
+                "brute_force.trajectories",
+                format!("{} is more than the {episodes} episodes", bf.trajectories),
+            ));
+        }
         let fixed_theta = arms
             .theta_id()
             .iter()
@@ -468,8 +507,13 @@ impl RlSweepConfig {
         };
 
         let rs = &self.risk_sweep;
-        if let RiskRatios::Even { count: 0, .. } = rs.ratios {
-            return Err(invalid("risk_sweep.ratios", "count must be at least 1"));
+        if let RiskRatios::Even { count, .. } = rs.ratios
+            && (count == 0 || count > MAX_RATIOS)
+        {
+            return Err(invalid(
+                "risk_sweep.ratios",
+                format!("count {count} is outside 1..={MAX_RATIOS}"),
+            ));
         }
         check_learners("risk_sweep.learner", &[rs.learner], &arms)?;
         let risk_sweep = ResolvedLearningSet {
@@ -500,7 +544,7 @@ impl RlSweepConfig {
                 ),
             ));
         }
-        Ok(ResolvedRlSweep {
+        let resolved = ResolvedRlSweep {
             dataset: self.dataset.clone(),
             model: self.model,
             arms,
@@ -508,12 +552,14 @@ impl RlSweepConfig {
             seed: self.seed,
             final_window: self.final_window,
             episodes,
-            trajectories: bf.trajectories.min(episodes),
+            trajectories: bf.trajectories,
             fixed_arm,
             learning_run,
             risk_sweep,
             comparison,
-        })
+        };
+        check_rl_memory(&resolved)?;
+        Ok(resolved)
     }
 }
 

@@ -43,7 +43,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::observer::SweepObserver;
-use crate::output::{OutputDir, SweepIdentity, claim_output, read_ron, write_atomic, write_ron};
+use crate::output::{
+    OutputDir, RunIdentity, SweepIdentity, claim_output, load_part, read_part, write_atomic,
+    write_part, write_ron,
+};
 use crate::pool::build_pool;
 use crate::prepare::{prepare_replay, resolve_dataset};
 use crate::report::{Check, Report};
@@ -89,12 +92,8 @@ pub struct RlManifest {
 }
 
 impl SweepIdentity for RlManifest {
-    fn difference(&self, other: &Self) -> Option<String> {
-        crate::output::identity_difference(
-            (&self.kind, &other.kind),
-            (&self.config, &other.config),
-            (&self.dataset_checksum, &other.dataset_checksum),
-        )
+    fn identity(&self) -> Result<RunIdentity> {
+        RunIdentity::new(&self.kind, &self.config, &self.dataset_checksum, None)
     }
 }
 
@@ -223,6 +222,7 @@ fn jobs(config: &ResolvedRlSweep) -> (Vec<BlockJob>, Vec<BlockJob>) {
 /// Shared state of the parts in flight: the manifest (rewritten after each part).
 struct Ledger<'a> {
     out: &'a OutputDir,
+    identity: &'a RunIdentity,
     manifest: Mutex<RlManifest>,
 }
 
@@ -276,7 +276,7 @@ fn run_blocks(
             ..*params
         };
         let block = run_block(&p, &job.spec, job.ratio, observer)?;
-        write_ron(&part_path(ledger.out, &job.file), &block)?;
+        write_part(&part_path(ledger.out, &job.file), ledger.identity, &block)?;
         let secs = t0.elapsed().as_secs_f64();
         ledger.record(&job.file, secs)?;
         observer.finished(job.index, &label, secs);
@@ -288,12 +288,13 @@ fn run_blocks(
 fn load_if<T: serde::de::DeserializeOwned>(
     resume: bool,
     path: &Path,
+    identity: &RunIdentity,
     ok: impl Fn(&T) -> bool,
-) -> Option<T> {
-    if !resume || !path.exists() {
-        return None;
+) -> Result<Option<T>> {
+    if !resume {
+        return Ok(None);
     }
-    read_ron::<T>(path).ok().filter(|v| ok(v))
+    Ok(read_part::<T>(path, identity)?.filter(|v| ok(v)))
 }
 
 /// Runs (or resumes) the RL sweep of paper 001 and writes its output folder.
@@ -313,6 +314,7 @@ pub fn run_rl_sweep(
             what: "--shard for the RL sweep".into(),
         });
     }
+    options.check()?;
     let dir = resolve_dataset(&config.dataset, &options.datasets_root)?;
     let prepared = prepare_replay(&dir, &config.model)?;
     let resolved = config.resolve(&prepared.setup.space)?;
@@ -329,9 +331,10 @@ pub fn run_rl_sweep(
             ..RlTimings::default()
         },
     };
-    claim_output(&out, &manifest, options.resume)?;
-    if options.resume && out.manifest().exists() {
-        let previous: RlManifest = read_ron(&out.manifest())?;
+    let pool = build_pool(options.threads)?;
+    let identity = manifest.identity()?;
+    let claim = claim_output(&out, &manifest, options.claim_mode())?;
+    if let Some(previous) = claim.previous.clone() {
         manifest.timings = RlTimings {
             prepare_s: prepared.seconds,
             ..previous.timings
@@ -340,35 +343,37 @@ pub fn run_rl_sweep(
     let parts = out.file("parts");
     std::fs::create_dir_all(&parts).map_err(crate::error::io_err(&parts))?;
     write_ron(&out.manifest(), &manifest)?;
-    let pool = build_pool(options.threads)?;
     let setup = &prepared.setup;
     let resume = options.resume;
 
     // Which parts are finished.
     let brute_path = part_path(&out, BRUTE_FILE);
     let brute_done: Option<brute_force::BruteForce> =
-        load_if(resume, &brute_path, |b: &BruteForce| {
+        load_if(resume, &brute_path, &identity, |b: &BruteForce| {
             b.map.arms == resolved.arms && b.map.episodes == resolved.episodes
-        });
+        })?;
     let lr = &resolved.learning_run;
     let learning_path = part_path(&out, LEARNING_FILE);
     let learning_done: Option<LearningRunPart> =
-        load_if(resume, &learning_path, |p: &LearningRunPart| {
+        load_if(resume, &learning_path, &identity, |p: &LearningRunPart| {
             p.learner == lr.learner && p.ratio == lr.ratio && p.trace.arms.len() == lr.trials
-        });
+        })?;
     let (risk_jobs, cmp_jobs) = jobs(&resolved);
-    let block_done = |jobs: &[BlockJob]| -> Vec<bool> {
+    let block_done = |jobs: &[BlockJob]| -> Result<Vec<bool>> {
         jobs.iter()
             .map(|j| {
-                load_if(resume, &part_path(&out, &j.file), |b: &LearningBlock| {
-                    j.done(b)
-                })
-                .is_some()
+                Ok(load_if(
+                    resume,
+                    &part_path(&out, &j.file),
+                    &identity,
+                    |b: &LearningBlock| j.done(b),
+                )?
+                .is_some())
             })
             .collect()
     };
-    let risk_done = block_done(&risk_jobs);
-    let cmp_done = block_done(&cmp_jobs);
+    let risk_done = block_done(&risk_jobs)?;
+    let cmp_done = block_done(&cmp_jobs)?;
     let episodes = |jobs: &[BlockJob], done: &[bool]| -> usize {
         jobs.iter()
             .zip(done)
@@ -405,7 +410,7 @@ pub fn run_rl_sweep(
                 trajectories: resolved.trajectories,
             };
             let b = pool.install(|| run_brute_force(setup, &resolved.arms, &params, observer))?;
-            write_ron(&brute_path, &b)?;
+            write_part(&brute_path, &identity, &b)?;
             let secs = t0.elapsed().as_secs_f64();
             manifest.timings.brute_force_s = Some(secs);
             manifest.timings.parts_s.insert(BRUTE_FILE.into(), secs);
@@ -450,7 +455,7 @@ pub fn run_rl_sweep(
                 trace,
                 summary,
             };
-            write_ron(&learning_path, &part)?;
+            write_part(&learning_path, &identity, &part)?;
             let secs = t0.elapsed().as_secs_f64();
             manifest.timings.learning_run_s = Some(secs);
             manifest.timings.parts_s.insert(LEARNING_FILE.into(), secs);
@@ -470,6 +475,7 @@ pub fn run_rl_sweep(
     }
     let ledger = Ledger {
         out: &out,
+        identity: &identity,
         manifest: Mutex::new(manifest),
     };
     let risk_s = pool.install(|| run_blocks(&risk_jobs, &risk_done, &params, &ledger, observer))?;
@@ -487,7 +493,7 @@ pub fn run_rl_sweep(
 
     let load = |jobs: &[BlockJob]| -> Result<Vec<LearningBlock>> {
         jobs.iter()
-            .map(|j| read_ron(&part_path(&out, &j.file)))
+            .map(|j| load_part(&part_path(&out, &j.file), &identity))
             .collect()
     };
     let results = RlResults {
@@ -497,6 +503,7 @@ pub fn run_rl_sweep(
         comparison: load(&cmp_jobs)?,
     };
     let checks = finalize(&out, &manifest, &results)?;
+    drop(claim);
     Ok(RlOutcome {
         out: options.out.clone(),
         timings: manifest.timings.clone(),

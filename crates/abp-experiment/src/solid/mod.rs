@@ -19,7 +19,8 @@ use crate::held_out_rows;
 use crate::montecarlo::{MonteCarloParams, SteeringResult, run_steering_observed};
 use crate::observer::SweepObserver;
 use crate::output::{
-    OutputDir, Shard, SweepIdentity, claim_output, read_ron, write_atomic, write_ron,
+    ClaimMode, OutputDir, RunIdentity, Shard, SweepIdentity, claim_output, load_part, read_part,
+    read_ron, write_atomic, write_part, write_ron,
 };
 use crate::pool::build_pool;
 use crate::prepare::{prepare_replay, resolve_dataset};
@@ -34,6 +35,8 @@ pub struct SweepOptions {
     pub out: PathBuf,
     /// Skip configurations already finished in `out` (the manifest must match).
     pub resume: bool,
+    /// Move whatever else `out` holds aside (to `<out>.old-<n>`) instead of refusing.
+    pub force: bool,
     /// Run only this shard of the configurations.
     pub shard: Option<Shard>,
     /// Worker threads (`None`: all cores).
@@ -42,6 +45,21 @@ pub struct SweepOptions {
     pub git_revision: Option<String>,
     /// Root of `datasets/` (recipes are built into `<root>/build/<name>`).
     pub datasets_root: PathBuf,
+}
+
+impl SweepOptions {
+    /// Checks the options (`threads` in range, see [`crate::limits`]) before anything is written.
+    pub fn check(&self) -> Result<()> {
+        crate::limits::check_threads(self.threads)
+    }
+
+    /// The claim mode of these options.
+    pub fn claim_mode(&self) -> ClaimMode {
+        ClaimMode {
+            resume: self.resume,
+            force: self.force,
+        }
+    }
 }
 
 /// Wall-clock figures of a run.
@@ -78,18 +96,8 @@ pub struct SolidManifest {
 }
 
 impl SweepIdentity for SolidManifest {
-    fn difference(&self, other: &Self) -> Option<String> {
-        if let Some(d) = crate::output::identity_difference(
-            (&self.kind, &other.kind),
-            (&self.config, &other.config),
-            (&self.dataset_checksum, &other.dataset_checksum),
-        ) {
-            return Some(d);
-        }
-        if self.shard != other.shard {
-            return Some(format!("shard {:?} vs {:?}", self.shard, other.shard));
-        }
-        None
+    fn identity(&self) -> Result<RunIdentity> {
+        RunIdentity::new(&self.kind, &self.config, &self.dataset_checksum, self.shard)
     }
 }
 
@@ -121,6 +129,7 @@ pub fn run_solid_sweep(
     options: &SweepOptions,
     observer: &dyn SweepObserver,
 ) -> Result<SolidOutcome> {
+    options.check()?;
     let dir = resolve_dataset(&config.dataset, &options.datasets_root)?;
     let mut prepared = prepare_replay(&dir, &config.model)?;
     let resolved = config.resolve(&prepared.setup.space)?;
@@ -161,10 +170,14 @@ pub fn run_solid_sweep(
             ..Timings::default()
         },
     };
-    claim_output(&out, &manifest, options.resume)?;
-    if options.resume && out.manifest().exists() {
-        let previous: SolidManifest = read_ron(&out.manifest())?;
-        manifest.timings.configs_s = previous.timings.configs_s;
+    let pool = build_pool(options.threads)?;
+    let identity = manifest.identity()?;
+    let claim = claim_output(&out, &manifest, options.claim_mode())?;
+    if let Some(previous) = &claim.previous {
+        manifest
+            .timings
+            .configs_s
+            .clone_from(&previous.timings.configs_s);
         manifest
             .timings
             .configs_s
@@ -184,15 +197,13 @@ pub fn run_solid_sweep(
         .filter(|&i| options.shard.is_none_or(|s| s.owns(i)))
         .collect();
     observer.planned(owned.len(), resolved.trials);
-    let pool = build_pool(options.threads)?;
     let mc_start = Instant::now();
     for &i in &owned {
         let steering = &resolved.steering[i];
         let name = label(i, steering);
         let file = out.config_file(i);
         if options.resume
-            && file.exists()
-            && read_ron::<SteeringResult>(&file).is_ok_and(|r| r.steering == *steering)
+            && read_part::<SteeringResult>(&file, &identity)?.is_some_and(|r| r.steering == *steering)
         {
             observer.skipped(i, &name);
             continue;
@@ -201,7 +212,7 @@ pub fn run_solid_sweep(
         let start = Instant::now();
         let result =
             pool.install(|| run_steering_observed(&prepared.setup, steering, &params, observer))?;
-        write_ron(&file, &result)?;
+        write_part(&file, &identity, &result)?;
         let secs = start.elapsed().as_secs_f64();
         manifest.timings.configs_s[i] = Some(secs);
         write_ron(&out.manifest(), &manifest)?;
@@ -211,6 +222,7 @@ pub fn run_solid_sweep(
     write_ron(&out.manifest(), &manifest)?;
     let monte_carlo_s = manifest.timings.monte_carlo_s;
     if options.shard.is_some() {
+        drop(claim);
         return Ok(SolidOutcome {
             out: options.out.clone(),
             results: Vec::new(),
@@ -218,8 +230,9 @@ pub fn run_solid_sweep(
             monte_carlo_s,
         });
     }
-    let results = load_results(&out, &resolved)?;
+    let results = load_results(&out, &resolved, &identity)?;
     let checks = finalize(&out, &manifest, &results)?;
+    drop(claim);
     Ok(SolidOutcome {
         out: options.out.clone(),
         results,
@@ -228,9 +241,13 @@ pub fn run_solid_sweep(
     })
 }
 
-fn load_results(out: &OutputDir, resolved: &ResolvedSolidSweep) -> Result<Vec<SteeringResult>> {
+fn load_results(
+    out: &OutputDir,
+    resolved: &ResolvedSolidSweep,
+    identity: &RunIdentity,
+) -> Result<Vec<SteeringResult>> {
     (0..resolved.steering.len())
-        .map(|i| read_ron(&out.config_file(i)))
+        .map(|i| load_part(&out.config_file(i), identity))
         .collect()
 }
 
@@ -322,34 +339,52 @@ fn summary_table(
 }
 
 /// Merges shard folders of one sweep into `out`, giving the same tables and
-/// figures as an unsharded run.
-pub fn merge_solid(shards: &[PathBuf], out: &Path) -> Result<SolidOutcome> {
+/// figures as an unsharded run. `out` follows the folder rule of
+/// [`crate::output`]: it may be absent, empty or hold this very merged sweep;
+/// anything else is refused unless `force` moves it aside.
+pub fn merge_solid(shards: &[PathBuf], out: &Path, force: bool) -> Result<SolidOutcome> {
     let Some(first) = shards.first() else {
         return Err(ExperimentError::Merge {
             reason: "no shard folders given".into(),
         });
     };
-    let base: SolidManifest = read_ron(&OutputDir::new(first).manifest())?;
+    let read_shard = |dir: &Path| -> Result<SolidManifest> {
+        let d = OutputDir::new(dir);
+        match crate::output::inspect_folder(dir)? {
+            crate::output::FolderContent::Sweep { kind } if kind == "solid" => {
+                read_ron(&d.manifest())
+            }
+            other => Err(ExperimentError::Merge {
+                reason: format!(
+                    "{} is not a SOLID shard folder: it {}",
+                    dir.display(),
+                    other.describe()
+                ),
+            }),
+        }
+    };
+    let base = read_shard(first)?;
+    let base_id = base.identity()?;
     let n = base.config.steering.len();
-    let mut found: Vec<Option<PathBuf>> = vec![None; n];
+    let mut found: Vec<Option<(PathBuf, RunIdentity)>> = vec![None; n];
     let mut timings = vec![None; n];
     for dir in shards {
         let d = OutputDir::new(dir);
-        let m: SolidManifest = read_ron(&d.manifest())?;
-        let mut probe = m.clone();
-        probe.shard = base.shard;
-        if let Some(reason) = base.difference(&probe) {
+        let m = read_shard(dir)?;
+        let id = m.identity()?;
+        if let Some(reason) = id.difference(&base_id.with_shard(id.shard())) {
             return Err(ExperimentError::Merge {
                 reason: format!(
-                    "{} is not a shard of the same sweep: {reason}",
-                    dir.display()
+                    "{} is not a shard of the same sweep as {}: {reason}",
+                    dir.display(),
+                    first.display()
                 ),
             });
         }
         for i in 0..n {
             let f = d.config_file(i);
             if f.exists() && found[i].is_none() {
-                found[i] = Some(f);
+                found[i] = Some((f, id.clone()));
                 timings[i] = m.timings.configs_s.get(i).copied().flatten();
             }
         }
@@ -359,20 +394,31 @@ pub fn merge_solid(shards: &[PathBuf], out: &Path) -> Result<SolidOutcome> {
             reason: format!("configuration {i} is in none of the shard folders"),
         });
     }
-    let out_dir = OutputDir::new(out);
-    out_dir.create()?;
-    let mut results = Vec::with_capacity(n);
-    for (i, f) in found.iter().enumerate() {
-        let r: SteeringResult = read_ron(f.as_ref().expect("checked above"))?;
-        write_ron(&out_dir.config_file(i), &r)?;
-        results.push(r);
-    }
     let mut manifest = base;
     manifest.shard = None;
     manifest.timings.configs_s = timings;
     manifest.timings.monte_carlo_s = manifest.timings.configs_s.iter().flatten().sum();
+    let merged_id = manifest.identity()?;
+    let mut results = Vec::with_capacity(n);
+    for (f, id) in found.iter().flatten() {
+        results.push(load_part::<SteeringResult>(f, id)?);
+    }
+    let out_dir = OutputDir::new(out);
+    let claim = claim_output(
+        &out_dir,
+        &manifest,
+        ClaimMode {
+            resume: true,
+            force,
+        },
+    )?;
+    out_dir.create()?;
+    for (i, r) in results.iter().enumerate() {
+        write_part(&out_dir.config_file(i), &merged_id, r)?;
+    }
     write_ron(&out_dir.manifest(), &manifest)?;
     let checks = finalize(&out_dir, &manifest, &results)?;
+    drop(claim);
     Ok(SolidOutcome {
         out: out.to_path_buf(),
         results,
