@@ -530,4 +530,47 @@ mod tests {
         );
         assert!(err.to_string().contains("nope.npy"));
     }
+
+    #[test]
+    fn a_sparse_file_declaring_a_billion_rows_is_an_error_not_an_abort() {
+        // 10^9 x 50 x 12 f4 values: the file really has that length (2.4 TB, sparse),
+        // so the size check passes; holding it as f64 cannot be allocated.
+        let bytes = numpy_file(
+            "{'descr': '<f4', 'fortran_order': False, 'shape': (1000000000, 50, 12), }",
+            &[],
+        );
+        let (_dir, path) = write_tmp(&bytes);
+        let f = std::fs::OpenOptions::new().write(true).open(&path).unwrap();
+        f.set_len(bytes.len() as u64 + 1_000_000_000 * 50 * 12 * 4)
+            .unwrap();
+        drop(f);
+        let err = read_npy_f64(&path).unwrap_err();
+        assert!(matches!(err, DataError::TooLarge { .. }), "{err}");
+        assert!(err.to_string().contains("a.npy"), "{err}");
+    }
+
+    #[test]
+    fn non_regular_files_are_refused_without_opening_them() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("taps.npy");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success(), "mkfifo failed");
+        // Opening a FIFO for reading would block this test forever.
+        let err = read_npy_f64(&fifo).unwrap_err();
+        assert!(
+            matches!(err, DataError::NotAFile { found: "a named pipe (FIFO)", .. }),
+            "{err}"
+        );
+        let sub = dir.path().join("labels.npy");
+        std::fs::create_dir(&sub).unwrap();
+        let err = read_npy_i64(&sub).unwrap_err();
+        assert!(matches!(err, DataError::NotAFile { found: "a directory", .. }), "{err}");
+        let err = read_npy_f64(Path::new("/dev/zero")).unwrap_err();
+        assert!(matches!(err, DataError::NotAFile { found: "a device", .. }), "{err}");
+        let err = crate::checksum(dir.path()).unwrap_err();
+        assert!(matches!(err, DataError::Io { .. } | DataError::ManifestMissing { .. }), "{err}");
+    }
 }

@@ -23,6 +23,8 @@ enum Signal {
     Separable,
     /// Uniform noise, independent of the class.
     Noise,
+    /// Values near +-f64::MAX (valid f64 data whose ranges overflow a naive span).
+    Huge,
 }
 
 /// A dataset over `axes` (class counts, steps 1 mm and 0.4 mm), recorded as in
@@ -87,6 +89,10 @@ fn dataset(
                             Signal::Noise => {
                                 v.extend((0..CHANNELS).map(|_| rng.random_range(-1.0..1.0)))
                             }
+                            Signal::Huge => v.extend((0..CHANNELS).map(|k| {
+                                let sign = if (l + i + s + k) % 2 == 0 { 1.0 } else { -1.0 };
+                                sign * 1.7e308 * rng.random_range(0.9..1.0)
+                            })),
                         }
                     }
                     let c = abp_core::Contact::new(SAMPLES, CHANNELS, v).unwrap();
@@ -365,4 +371,18 @@ fn errors_name_the_dataset_the_output_and_the_option() {
         ),
         "{err}"
     );
+}
+
+#[test]
+fn values_near_the_largest_f64_are_plotted_without_hanging() {
+    // `dataset report` spun forever in the axis computation on such data (issue 15).
+    let tmp = tempfile::tempdir().unwrap();
+    let (data, out) = (tmp.path().join("data"), tmp.path().join("out"));
+    write(&dataset(&[4], true, 3, 2, Signal::Huge, 5), &data);
+    let report = write_dataset_report(&data, &out, &DatasetReportOptions::default()).unwrap();
+    assert!(out.join(REPORT_HTML).exists(), "{:?}", report.files);
+    for f in report.files.iter().filter(|f| f.extension().is_some_and(|e| e == "svg")) {
+        let text = fs::read_to_string(f).unwrap();
+        assert!(!text.contains("NaN"), "{}", f.display());
+    }
 }

@@ -100,12 +100,23 @@ pub(super) fn decimate(points: &[(f64, f64)], buckets: usize) -> Vec<(f64, f64)>
     out
 }
 
+/// The largest magnitude an axis shows: values near `f64::MAX` would make
+/// `hi - lo` infinite, and the tick search then never ends (issue 15).
+const AXIS_LIMIT: f64 = f64::MAX / 8.0;
+
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
             (lo.min(v), hi.max(v))
         });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let (lo, hi) = (
+        lo.clamp(-AXIS_LIMIT, AXIS_LIMIT),
+        hi.clamp(-AXIS_LIMIT, AXIS_LIMIT),
+    );
     if !lo.is_finite() {
         (0.0, 1.0)
     } else if hi - lo < 1e-12 {

@@ -36,6 +36,10 @@ pub struct Panel {
     pub legend: bool,
 }
 
+/// The largest magnitude an axis shows: beyond it, `hi - lo` and the padding
+/// could overflow to infinity (and the tick search would never end).
+const AXIS_LIMIT: f64 = f64::MAX / 8.0;
+
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values.filter(|v| v.is_finite()) {
@@ -45,6 +49,10 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
+    let (lo, hi) = (
+        lo.clamp(-AXIS_LIMIT, AXIS_LIMIT),
+        hi.clamp(-AXIS_LIMIT, AXIS_LIMIT),
+    );
     if hi - lo < 1e-12 {
         return (lo - 0.5, hi + 0.5);
     }

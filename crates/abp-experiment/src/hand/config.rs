@@ -19,6 +19,9 @@ use crate::{ExperimentError, Result};
 /// The shipped configuration (`crates/abp-experiment/configs/hand.ron`).
 const SHIPPED: &str = include_str!("../../configs/hand.ron");
 
+/// Largest `info_gain.resimulated`: grasps synthesised per (orientation, object).
+pub(crate) const MAX_RESIMULATED: usize = 1000;
+
 /// The belief thresholds of paper 002 (Eq. 6, Figs. 6-7): `{0, 0.05, ..., 0.95, 0.999}` (21 values).
 pub fn hand_thresholds() -> Vec<f64> {
     let mut t: Vec<f64> = (0..20).map(|i| f64::from(i) / 20.0).collect();
@@ -47,7 +50,7 @@ pub struct IntrinsicConfig {
 /// | `max_hypotheses` | `6` | objects entering the expectation (6 = all: exact) | `>= 1` |
 /// | `mass_fraction` | `1.0` | stop adding hypotheses at this belief mass | `(0, 1]` |
 /// | `training_rows` | `true` | use the training grasp of every (orientation, object) | bool |
-/// | `resimulated` | `4` | extra grasps per (orientation, object) synthesised by the hand simulator on a stream independent of the test data | `>= 0`; `training_rows` or `resimulated > 0` |
+/// | `resimulated` | `4` | extra grasps per (orientation, object) synthesised by the hand simulator on a stream independent of the test data | `0..=1000`; `training_rows` or `resimulated > 0` |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InfoGainConfig {
@@ -90,7 +93,7 @@ impl InfoGainConfig {
 ///
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
-/// | `trials` | `10000` | trials per threshold (object drawn uniformly per trial) | `>= 1` |
+/// | `trials` | `10000` | trials per threshold (object drawn uniformly per trial) | `1..=10^8`, estimated memory <= 8 GiB |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimulatedConfig {
@@ -108,7 +111,7 @@ impl Default for SimulatedConfig {
 ///
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
-/// | `repeats` | `1000` | explorations of every object per policy and threshold | `>= 1` |
+/// | `repeats` | `1000` | explorations of every object per policy and threshold | `1..=10^8` |
 /// | `theta` | `None` = the sweep's `theta` | thresholds of the live runs | each in `[0, 1]` |
 /// | `simulator` | `None` = the dataset recipe's `HandSim` parameters (`HandSimParams::default()` for a dataset folder) | the live hand | objects must be the dataset's, every orientation reachable |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -452,12 +455,33 @@ impl HandSweepConfig {
                 "the predictor needs rows: set training_rows: true or resimulated > 0",
             ));
         }
-        if self.simulated.trials == 0 {
-            return Err(invalid("simulated.trials", "must be at least 1"));
+        if self.info_gain.resimulated > MAX_RESIMULATED {
+            return Err(invalid(
+                "info_gain.resimulated",
+                format!(
+                    "{} is outside 0..={MAX_RESIMULATED} grasps per class",
+                    self.info_gain.resimulated
+                ),
+            ));
         }
-        if self.live.repeats == 0 {
-            return Err(invalid("live.repeats", "must be at least 1"));
-        }
+        crate::limits::check_count(
+            "simulated.trials",
+            self.simulated.trials,
+            crate::limits::MAX_TRIALS,
+        )?;
+        crate::limits::check_count("live.repeats", self.live.repeats, crate::limits::MAX_TRIALS)?;
+        // Every trial's outcome (one decision per threshold) is held until its part is
+        // summarised: at most 96 bytes plus one decision per threshold.
+        let per_trial =
+            96 + theta.len() as u128 * std::mem::size_of::<crate::Decision>() as u128;
+        crate::limits::check_memory(
+            "simulated.trials",
+            self.simulated.trials as u128 * per_trial,
+            &format!(
+                "{} trials x {per_trial} bytes",
+                self.simulated.trials
+            ),
+        )?;
         let live_theta = match &self.live.theta {
             Some(t) => check_thresholds("live.theta", t)?,
             None => theta.clone(),
