@@ -341,14 +341,29 @@ mod tests {
 
     #[test]
     fn a_byte_order_mark_is_ignored_and_a_fifo_or_directory_is_refused() {
-        assert_eq!(parse(&format!("\u{feff}{SOLID}")).unwrap(), parse(SOLID).unwrap());
+        assert_eq!(
+            parse(&format!("\u{feff}{SOLID}")).unwrap(),
+            parse(SOLID).unwrap()
+        );
         let dir = tempfile::tempdir().unwrap();
         std::fs::create_dir(dir.path().join(MANIFEST_FILE)).unwrap();
         let err = Manifest::read(dir.path()).unwrap_err();
-        assert!(matches!(err, DataError::NotAFile { found: "a directory", .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                DataError::NotAFile {
+                    found: "a directory",
+                    ..
+                }
+            ),
+            "{err}"
+        );
         let other = tempfile::tempdir().unwrap();
         let fifo = other.path().join(MANIFEST_FILE);
-        let made = std::process::Command::new("mkfifo").arg(&fifo).status().unwrap();
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
         assert!(made.success(), "mkfifo failed");
         // Reading a FIFO would block until a writer comes.
         let err = Manifest::read(&fifo).unwrap_err();

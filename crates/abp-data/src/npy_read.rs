@@ -205,12 +205,11 @@ impl OpenNpy {
         let mut out = Vec::new();
         // A file may really be this large (a sparse file declaring 10^9 rows): refuse
         // what cannot be allocated instead of aborting.
-        out.try_reserve_exact(n)
-            .map_err(|_| DataError::TooLarge {
-                file: file.clone(),
-                values: n as u64,
-                bytes: n as u128 * std::mem::size_of::<U>() as u128,
-            })?;
+        out.try_reserve_exact(n).map_err(|_| DataError::TooLarge {
+            file: file.clone(),
+            values: n as u64,
+            bytes: n as u128 * std::mem::size_of::<U>() as u128,
+        })?;
         for value in data {
             out.push(conv(
                 value.map_err(|e| DataError::io(&file, "read data of", e))?,
@@ -561,16 +560,46 @@ mod tests {
         // Opening a FIFO for reading would block this test forever.
         let err = read_npy_f64(&fifo).unwrap_err();
         assert!(
-            matches!(err, DataError::NotAFile { found: "a named pipe (FIFO)", .. }),
+            matches!(
+                err,
+                DataError::NotAFile {
+                    found: "a named pipe (FIFO)",
+                    ..
+                }
+            ),
             "{err}"
         );
         let sub = dir.path().join("labels.npy");
         std::fs::create_dir(&sub).unwrap();
         let err = read_npy_i64(&sub).unwrap_err();
-        assert!(matches!(err, DataError::NotAFile { found: "a directory", .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                DataError::NotAFile {
+                    found: "a directory",
+                    ..
+                }
+            ),
+            "{err}"
+        );
         let err = read_npy_f64(Path::new("/dev/zero")).unwrap_err();
-        assert!(matches!(err, DataError::NotAFile { found: "a device", .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                DataError::NotAFile {
+                    found: "a device",
+                    ..
+                }
+            ),
+            "{err}"
+        );
         let err = crate::checksum(dir.path()).unwrap_err();
-        assert!(matches!(err, DataError::Io { .. } | DataError::ManifestMissing { .. }), "{err}");
+        assert!(
+            matches!(
+                err,
+                DataError::Io { .. } | DataError::ManifestMissing { .. }
+            ),
+            "{err}"
+        );
     }
 }

@@ -105,7 +105,10 @@ mod tests {
         let e = check_memory("trials", 80 * 1_000_000_000_000, "1e12 trials x 80 bytes")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("`trials`") && e.contains("74505.8 GiB") && e.contains("8.0 GiB"), "{e}");
+        assert!(
+            e.contains("`trials`") && e.contains("74505.8 GiB") && e.contains("8.0 GiB"),
+            "{e}"
+        );
         assert!(check_count("trials", 0, 5).is_err());
         assert!(check_count("trials", 6, 5).is_err());
         assert!(check_count("trials", 5, 5).is_ok());

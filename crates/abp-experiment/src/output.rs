@@ -112,7 +112,11 @@ pub(crate) fn file_kind(meta: &fs::Metadata) -> &'static str {
             return "a socket";
         }
     }
-    if t.is_file() { "a file" } else { "not a regular file" }
+    if t.is_file() {
+        "a file"
+    } else {
+        "not a regular file"
+    }
 }
 
 /// Reads a RON file written by [`write_ron`].
@@ -305,7 +309,8 @@ impl RunIdentity {
 /// "config field `trials` is 200 there, 5000 here".
 fn config_difference(there: &str, here: &str) -> String {
     let mut path: Vec<String> = Vec::new();
-    let (a_lines, b_lines): (Vec<&str>, Vec<&str>) = (there.lines().collect(), here.lines().collect());
+    let (a_lines, b_lines): (Vec<&str>, Vec<&str>) =
+        (there.lines().collect(), here.lines().collect());
     for i in 0..a_lines.len().max(b_lines.len()) {
         let a = a_lines.get(i).copied().unwrap_or("");
         let b = b_lines.get(i).copied().unwrap_or("");
@@ -339,11 +344,7 @@ fn config_difference(there: &str, here: &str) -> String {
             } else {
                 format!("config field `{}`", path.join("."))
             };
-            return format!(
-                "{field} differs: {} there, {} here",
-                value(a),
-                value(b)
-            );
+            return format!("{field} differs: {} there, {} here", value(a), value(b));
         }
         if let Some(k) = key {
             path.push(k.to_string());
@@ -397,7 +398,10 @@ pub fn read_part<T: DeserializeOwned>(path: &Path, identity: &RunIdentity) -> Re
         return Ok(None);
     }
     let Ok(found) = read_ron::<PartIn<T>>(path) else {
-        tracing::warn!("{}: unreadable part file, computing it again", path.display());
+        tracing::warn!(
+            "{}: unreadable part file, computing it again",
+            path.display()
+        );
         return Ok(None);
     };
     check_part(path, identity, &found.run, found.shard)?;
@@ -411,12 +415,7 @@ pub fn load_part<T: DeserializeOwned>(path: &Path, identity: &RunIdentity) -> Re
     Ok(found.part)
 }
 
-fn check_part(
-    path: &Path,
-    identity: &RunIdentity,
-    run: &str,
-    shard: Option<Shard>,
-) -> Result<()> {
+fn check_part(path: &Path, identity: &RunIdentity, run: &str, shard: Option<Shard>) -> Result<()> {
     let want = identity.fingerprint();
     if run != want {
         return Err(ExperimentError::ForeignPart {
@@ -622,7 +621,11 @@ pub fn inspect_folder(dir: &Path) -> Result<FolderContent> {
             names.len(),
             if names.len() == 1 { "y" } else { "ies" },
             shown.join(", "),
-            if names.len() > shown.len() { ", ..." } else { "" }
+            if names.len() > shown.len() {
+                ", ..."
+            } else {
+                ""
+            }
         ),
     })
 }
@@ -862,7 +865,10 @@ mod tests {
         assert_eq!(read_part::<u32>(&p, &a).unwrap(), Some(7));
         assert_eq!(load_part::<u32>(&p, &a).unwrap(), 7);
         let text = fs::read_to_string(&p).unwrap();
-        assert!(text.contains(&format!("run: \"{}\"", a.fingerprint())), "{text}");
+        assert!(
+            text.contains(&format!("run: \"{}\"", a.fingerprint())),
+            "{text}"
+        );
         let b = manifest(2).identity().unwrap();
         for e in [
             read_part::<u32>(&p, &b).unwrap_err(),
@@ -890,7 +896,10 @@ mod tests {
         assert_eq!(inspect_folder(&d).unwrap(), FolderContent::Empty);
         fs::write(d.join("results.csv"), "mine").unwrap();
         let c = inspect_folder(&d).unwrap().describe();
-        assert!(c.contains("results.csv") && c.contains("no manifest.ron"), "{c}");
+        assert!(
+            c.contains("results.csv") && c.contains("no manifest.ron"),
+            "{c}"
+        );
         // A UTF-8 byte-order mark does not hide a sweep manifest.
         write_ron(&d.join("manifest.ron"), &manifest(1)).unwrap();
         let text = fs::read_to_string(d.join("manifest.ron")).unwrap();
@@ -925,7 +934,12 @@ mod tests {
         assert!(c.contains("neither a sweep's nor a dataset's"), "{c}");
         let f = root.path().join("file");
         fs::write(&f, "x").unwrap();
-        assert!(inspect_folder(&f).unwrap().describe().contains("not a folder"));
+        assert!(
+            inspect_folder(&f)
+                .unwrap()
+                .describe()
+                .contains("not a folder")
+        );
     }
 
     #[test]
@@ -958,8 +972,14 @@ mod tests {
         out.create().unwrap();
         write_ron(&out.manifest(), &m).unwrap();
         let e = claim_output(&out, &m, ClaimMode::default()).unwrap_err();
-        assert!(e.to_string().contains("already holds this solid sweep"), "{e}");
-        assert_eq!(claim_output(&out, &m, resume).unwrap().previous, Some(m.clone()));
+        assert!(
+            e.to_string().contains("already holds this solid sweep"),
+            "{e}"
+        );
+        assert_eq!(
+            claim_output(&out, &m, resume).unwrap().previous,
+            Some(m.clone())
+        );
         let e = claim_output(&out, &manifest(2), resume).unwrap_err();
         assert!(e.to_string().contains("config field `seed` differs"), "{e}");
         // --force moves the folder aside, whole, and the run starts afresh.
@@ -970,7 +990,10 @@ mod tests {
         let c = claim_output(&out, &manifest(2), forced).unwrap();
         let aside = c.moved_to.clone().unwrap();
         assert_eq!(aside, root.path().join("out.old-1"));
-        assert_eq!(read_ron::<Manifest>(&aside.join("manifest.ron")).unwrap(), m);
+        assert_eq!(
+            read_ron::<Manifest>(&aside.join("manifest.ron")).unwrap(),
+            m
+        );
         assert!(!out.root().exists());
         drop(c);
         // A dataset build takes a dataset folder, not a sweep folder.

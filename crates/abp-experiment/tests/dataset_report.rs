@@ -381,7 +381,11 @@ fn values_near_the_largest_f64_are_plotted_without_hanging() {
     write(&dataset(&[4], true, 3, 2, Signal::Huge, 5), &data);
     let report = write_dataset_report(&data, &out, &DatasetReportOptions::default()).unwrap();
     assert!(out.join(REPORT_HTML).exists(), "{:?}", report.files);
-    for f in report.files.iter().filter(|f| f.extension().is_some_and(|e| e == "svg")) {
+    for f in report
+        .files
+        .iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "svg"))
+    {
         let text = fs::read_to_string(f).unwrap();
         assert!(!text.contains("NaN"), "{}", f.display());
     }

@@ -107,10 +107,7 @@ fn sweep_is_identical_for_any_thread_count_writes_every_output_and_resumes() {
     let mut other = config.clone();
     other.seed = 9;
     let e = run_hand_sweep(&other, &options(&a, root.path(), 2, true), &Silent).unwrap_err();
-    assert!(
-        matches!(e, ExperimentError::OutputTaken { .. }),
-        "{e}"
-    );
+    assert!(matches!(e, ExperimentError::OutputTaken { .. }), "{e}");
     let e = run_hand_sweep(&config, &options(&a, root.path(), 2, false), &Silent).unwrap_err();
     assert!(e.to_string().contains("--resume"), "{e}");
 }

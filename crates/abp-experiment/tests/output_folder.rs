@@ -63,7 +63,10 @@ fn two_writers_at_once_give_exactly_one_refusal() {
         })
         .collect();
     let results: Vec<_> = handles.into_iter().map(|h| h.join().unwrap()).collect();
-    let ok: Vec<u64> = results.iter().filter_map(|r| r.as_ref().ok().copied()).collect();
+    let ok: Vec<u64> = results
+        .iter()
+        .filter_map(|r| r.as_ref().ok().copied())
+        .collect();
     assert_eq!(ok.len(), 1, "{results:?}");
     let err = results.iter().find_map(|r| r.as_ref().err()).unwrap();
     // The loser either found the lock held, or (started later) the winner's finished sweep.
@@ -78,8 +81,12 @@ fn two_writers_at_once_give_exactly_one_refusal() {
     let mut resume = options(&out);
     resume.resume = true;
     let again = run_solid_sweep(&config(&data, ok[0]), &resume, &Silent).unwrap();
-    let fresh = run_solid_sweep(&config(&data, ok[0]), &options(&tmp.path().join("f")), &Silent)
-        .unwrap();
+    let fresh = run_solid_sweep(
+        &config(&data, ok[0]),
+        &options(&tmp.path().join("f")),
+        &Silent,
+    )
+    .unwrap();
     assert_eq!(again.results, fresh.results);
     assert_eq!(
         fs::read(out.join("results.csv")).unwrap(),
@@ -102,7 +109,10 @@ fn foreign_content_is_refused_saying_what_is_there_and_force_moves_it_aside() {
         text.contains("mine") && text.contains("results.csv") && text.contains("--force"),
         "{text}"
     );
-    assert_eq!(fs::read_to_string(out.join("results.csv")).unwrap(), "my own results");
+    assert_eq!(
+        fs::read_to_string(out.join("results.csv")).unwrap(),
+        "my own results"
+    );
     let mut force = options(&out);
     force.force = true;
     run_solid_sweep(&config(&data, 1), &force, &Silent).unwrap();
@@ -125,7 +135,8 @@ fn foreign_content_is_refused_saying_what_is_there_and_force_moves_it_aside() {
     other.trials = Some(30);
     let err = run_solid_sweep(&other, &resume, &Silent).unwrap_err();
     assert!(
-        err.to_string().contains("config field `trials` differs: 40 there, 30 here"),
+        err.to_string()
+            .contains("config field `trials` differs: 40 there, 30 here"),
         "{err}"
     );
     // A manifest-less folder holding part files of another run is not resumed.
@@ -169,12 +180,19 @@ fn merge_refuses_an_unrelated_finished_sweep_unless_forced() {
     run_solid_sweep(&config(&data, 9), &options(&unrelated), &Silent).unwrap();
     let before = fs::read(unrelated.join("results.csv")).unwrap();
     let err = merge_solid(&dirs, &unrelated, false).unwrap_err();
-    assert!(err.to_string().contains("config field `seed` differs"), "{err}");
+    assert!(
+        err.to_string().contains("config field `seed` differs"),
+        "{err}"
+    );
     assert_eq!(fs::read(unrelated.join("results.csv")).unwrap(), before);
     // Merging into a shard folder, or merging a non-shard, is refused too.
     assert!(merge_solid(&dirs, &dirs[0], false).is_err());
-    let err = merge_solid(&[dirs[0].clone(), data.clone()], &tmp.path().join("m"), false)
-        .unwrap_err();
+    let err = merge_solid(
+        &[dirs[0].clone(), data.clone()],
+        &tmp.path().join("m"),
+        false,
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("holds a dataset"), "{err}");
     merge_solid(&dirs, &unrelated, true).unwrap();
     assert_eq!(
@@ -198,36 +216,86 @@ fn numeric_flags_out_of_range_are_refused_before_anything_is_written() {
     let cases: Vec<(SolidSweepConfig, Option<usize>, &str)> = vec![
         (config(&data, 1), Some(0), "threads"),
         (config(&data, 1), Some(100_000), "threads"),
-        (SolidSweepConfig { trials: Some(usize::MAX), ..config(&data, 1) }, None, "trials"),
         (
-            SolidSweepConfig { trials: Some(1_000_000_000_000), ..config(&data, 1) },
+            SolidSweepConfig {
+                trials: Some(usize::MAX),
+                ..config(&data, 1)
+            },
             None,
             "trials",
         ),
         (
-            SolidSweepConfig { trials: Some(90_000_000), ..config(&data, 1) },
+            SolidSweepConfig {
+                trials: Some(1_000_000_000_000),
+                ..config(&data, 1)
+            },
+            None,
+            "trials",
+        ),
+        (
+            SolidSweepConfig {
+                trials: Some(90_000_000),
+                ..config(&data, 1)
+            },
             None,
             "GiB",
         ),
         (
-            SolidSweepConfig { trajectories: Some(41), ..config(&data, 1) },
+            SolidSweepConfig {
+                trajectories: Some(41),
+                ..config(&data, 1)
+            },
             None,
             "trajectories",
         ),
         (
-            SolidSweepConfig { max_contacts: Some(u32::MAX), ..config(&data, 1) },
+            SolidSweepConfig {
+                max_contacts: Some(u32::MAX),
+                ..config(&data, 1)
+            },
             None,
             "max_contacts",
         ),
-        (SolidSweepConfig { model: model(usize::MAX, 1e-16), ..config(&data, 1) }, None, "bins"),
         (
-            SolidSweepConfig { model: model(4_611_686_018_427_387_904, 1e-16), ..config(&data, 1) },
+            SolidSweepConfig {
+                model: model(usize::MAX, 1e-16),
+                ..config(&data, 1)
+            },
             None,
             "bins",
         ),
-        (SolidSweepConfig { model: model(1_000_001, 1e-16), ..config(&data, 1) }, None, "bins"),
-        (SolidSweepConfig { model: model(100, 1e308), ..config(&data, 1) }, None, "epsilon"),
-        (SolidSweepConfig { model: model(100, 1e-320), ..config(&data, 1) }, None, "epsilon"),
+        (
+            SolidSweepConfig {
+                model: model(4_611_686_018_427_387_904, 1e-16),
+                ..config(&data, 1)
+            },
+            None,
+            "bins",
+        ),
+        (
+            SolidSweepConfig {
+                model: model(1_000_001, 1e-16),
+                ..config(&data, 1)
+            },
+            None,
+            "bins",
+        ),
+        (
+            SolidSweepConfig {
+                model: model(100, 1e308),
+                ..config(&data, 1)
+            },
+            None,
+            "epsilon",
+        ),
+        (
+            SolidSweepConfig {
+                model: model(100, 1e-320),
+                ..config(&data, 1)
+            },
+            None,
+            "epsilon",
+        ),
     ];
     for (i, (c, threads, field)) in cases.into_iter().enumerate() {
         let out = tmp.path().join(format!("o{i}"));

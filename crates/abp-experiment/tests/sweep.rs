@@ -70,10 +70,7 @@ fn a_sweep_writes_every_output_and_resumes() {
     assert_eq!(first.checks.len(), 4);
     // Without --resume the folder is refused; with it nothing is rerun and the results are the same.
     let err = run_solid_sweep(&config(&data), &options(&out), &Silent).unwrap_err();
-    assert!(
-        matches!(err, ExperimentError::OutputTaken { .. }),
-        "{err}"
-    );
+    assert!(matches!(err, ExperimentError::OutputTaken { .. }), "{err}");
     let mut resume = options(&out);
     resume.resume = true;
     // Removing one configuration's file makes resume rerun exactly that one.

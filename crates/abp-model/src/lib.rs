@@ -13,6 +13,6 @@ pub use error::{ModelError, Result};
 pub use matrix::LikelihoodMatrix;
 pub use model::HistogramModel;
 pub use params::{
-    BinRange, DEFAULT_BINS, DEFAULT_EPSILON, HistogramParams, MAX_BINS, MAX_EPSILON, MAX_MODEL_BYTES,
-    ValidHistogramParams,
+    BinRange, DEFAULT_BINS, DEFAULT_EPSILON, HistogramParams, MAX_BINS, MAX_EPSILON,
+    MAX_MODEL_BYTES, ValidHistogramParams,
 };

@@ -472,15 +472,11 @@ impl HandSweepConfig {
         crate::limits::check_count("live.repeats", self.live.repeats, crate::limits::MAX_TRIALS)?;
         // Every trial's outcome (one decision per threshold) is held until its part is
         // summarised: at most 96 bytes plus one decision per threshold.
-        let per_trial =
-            96 + theta.len() as u128 * std::mem::size_of::<crate::Decision>() as u128;
+        let per_trial = 96 + theta.len() as u128 * std::mem::size_of::<crate::Decision>() as u128;
         crate::limits::check_memory(
             "simulated.trials",
             self.simulated.trials as u128 * per_trial,
-            &format!(
-                "{} trials x {per_trial} bytes",
-                self.simulated.trials
-            ),
+            &format!("{} trials x {per_trial} bytes", self.simulated.trials),
         )?;
         let live_theta = match &self.live.theta {
             Some(t) => check_thresholds("live.theta", t)?,

@@ -203,7 +203,8 @@ pub fn run_solid_sweep(
         let name = label(i, steering);
         let file = out.config_file(i);
         if options.resume
-            && read_part::<SteeringResult>(&file, &identity)?.is_some_and(|r| r.steering == *steering)
+            && read_part::<SteeringResult>(&file, &identity)?
+                .is_some_and(|r| r.steering == *steering)
         {
             observer.skipped(i, &name);
             continue;
