@@ -112,6 +112,8 @@ impl Manifest {
     /// Parses manifest text; errors (with RON line and column) name `file`. Does not check
     /// field values: see [`Manifest::check`].
     pub fn from_ron(text: &str, file: &Path) -> Result<Self> {
+        // A UTF-8 byte-order mark (some editors write one) is not part of the RON.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         ron::from_str(text).map_err(|e| DataError::ManifestParse {
             file: file.to_path_buf(),
             line: e.span.start.line,
@@ -138,6 +140,7 @@ impl Manifest {
         } else {
             path.to_path_buf()
         };
+        DataError::check_regular(&file)?;
         let text = std::fs::read_to_string(&file).map_err(|e| match e.kind() {
             std::io::ErrorKind::NotFound => DataError::ManifestMissing { file: file.clone() },
             _ => DataError::io(&file, "read", e),
@@ -334,5 +337,38 @@ mod tests {
         m.write(&path).unwrap();
         assert_eq!(Manifest::read(dir.path()).unwrap(), m);
         assert_eq!(Manifest::read(&path).unwrap(), m);
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_ignored_and_a_fifo_or_directory_is_refused() {
+        assert_eq!(
+            parse(&format!("\u{feff}{SOLID}")).unwrap(),
+            parse(SOLID).unwrap()
+        );
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join(MANIFEST_FILE)).unwrap();
+        let err = Manifest::read(dir.path()).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                DataError::NotAFile {
+                    found: "a directory",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        let other = tempfile::tempdir().unwrap();
+        let fifo = other.path().join(MANIFEST_FILE);
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success(), "mkfifo failed");
+        // Reading a FIFO would block until a writer comes.
+        let err = Manifest::read(&fifo).unwrap_err();
+        assert!(matches!(err, DataError::NotAFile { .. }), "{err}");
+        let report = crate::inspect(other.path());
+        assert!(!report.is_ok());
     }
 }
