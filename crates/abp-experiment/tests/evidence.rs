@@ -32,6 +32,7 @@ fn options(out: &Path) -> SweepOptions {
         threads: Some(2),
         git_revision: None,
         datasets_root: out.join("unused-datasets"),
+        force: false,
     }
 }
 

@@ -7,5 +7,6 @@ mod dataset_report;
 mod evidence;
 mod hand;
 mod montecarlo;
+mod output_folder;
 mod rl;
 mod sweep;

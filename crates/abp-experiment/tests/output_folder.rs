@@ -2,7 +2,6 @@
 //! write; every numeric flag is checked before anything is written; extreme
 //! values give a clear error, never a panic, abort or NaN.
 
-mod common;
 
 use std::fs;
 use std::path::Path;
@@ -42,7 +41,7 @@ fn options(out: &Path) -> SweepOptions {
 }
 
 fn dataset(dir: &Path) {
-    common::write(&common::synthetic(&[(8, 1.0), (4, 0.5)], 3, 5, 9), dir);
+    crate::common::write(&crate::common::synthetic(&[(8, 1.0), (4, 0.5)], 3, 5, 9), dir);
 }
 
 #[test]

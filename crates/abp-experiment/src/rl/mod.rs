@@ -430,9 +430,9 @@ pub fn run_rl_sweep(
     // The first half of the map's episodes, for the optimum chosen on one half and
     // scored on the other (its own part; silent: not counted in the progress).
     let half_path = part_path(&out, HALF_FILE);
-    let split_half = match load_if(resume, &half_path, |h: &BruteForceMap| {
+    let split_half = match load_if(resume, &half_path, &identity, |h: &BruteForceMap| {
         h.arms == resolved.arms && h.episodes == resolved.episodes / 2
-    }) {
+    })? {
         Some(h) => Some(h),
         None if resolved.episodes >= 2 => {
             let params = BruteForceParams {
@@ -444,7 +444,7 @@ pub fn run_rl_sweep(
             };
             let h =
                 pool.install(|| brute_force::run_brute_force_half(setup, &resolved.arms, &params))?;
-            write_ron(&half_path, &h)?;
+            write_part(&half_path, &identity, &h)?;
             Some(h)
         }
         None => None,
