@@ -2,6 +2,7 @@
 
 use abp_core::{ClassSpace, JointClass, MAX_AXES};
 
+use crate::kernel::Marginals;
 use crate::{FilterError, Result};
 
 /// The joint posterior `P(x_l, w_i | z_{1:t})` over the `N = N_loc * N_id` classes
@@ -31,6 +32,11 @@ pub struct Belief {
     pub(crate) classes: [usize; MAX_AXES],
     /// Stride per axis in the flat location index (first axis slowest); past `n_axes` 1.
     pub(crate) strides: [usize; MAX_AXES],
+    /// Marginals of `probs`, computed in the normalisation pass of a Bayes
+    /// update (one pass instead of one per marginal); valid iff `marginals_valid`.
+    pub(crate) marginals: Marginals,
+    /// Whether `marginals` describes the current `probs` (cleared by shifts and resets).
+    pub(crate) marginals_valid: bool,
 }
 
 /// Beliefs are equal when they have the same shape and the same entries
@@ -63,6 +69,8 @@ impl Belief {
             n_axes,
             classes,
             strides,
+            marginals: Marginals::new(space.n_loc(), space.n_id()),
+            marginals_valid: false,
         }
     }
 
@@ -90,13 +98,14 @@ impl Belief {
         }
         self.scratch.copy_from_slice(weights);
         let total = crate::kernel::sum(&self.scratch);
-        self.commit_scratch(total)
+        self.commit_scratch(total, true)
     }
 
     /// Resets to the uniform prior `1/N` without allocating (start of a new trial).
     pub fn reset(&mut self) {
         let p = 1.0 / self.probs.len() as f64;
         self.probs.fill(p);
+        self.marginals_valid = false;
     }
 
     /// The joint belief `P(c_n | z_{1:t})`, location-major (`n = l * N_id + i`).
@@ -176,15 +185,25 @@ impl Belief {
         }
     }
 
-    /// Normalises `scratch` (whose entries sum to `total`) and makes it the belief.
+    /// Normalises `scratch` (whose entries sum to `total`) and makes it the belief;
+    /// with `marginals`, the marginals are computed in the same pass.
     ///
     /// Errors with [`FilterError::DegenerateBelief`] (belief unchanged) when
     /// `total` is zero, subnormal or not finite.
-    pub(crate) fn commit_scratch(&mut self, total: f64) -> Result<()> {
+    pub(crate) fn commit_scratch(&mut self, total: f64, marginals: bool) -> Result<()> {
         if !(total.is_finite() && total >= f64::MIN_POSITIVE) {
             return Err(FilterError::DegenerateBelief { total_mass: total });
         }
-        crate::kernel::scale(&mut self.scratch, 1.0 / total);
+        if marginals {
+            crate::kernel::scale_with_marginals(
+                &mut self.scratch,
+                1.0 / total,
+                &mut self.marginals,
+            );
+        } else {
+            crate::kernel::scale(&mut self.scratch, 1.0 / total);
+        }
+        self.marginals_valid = marginals;
         std::mem::swap(&mut self.probs, &mut self.scratch);
         Ok(())
     }

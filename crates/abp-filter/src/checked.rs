@@ -63,6 +63,34 @@ impl LikelihoodRows {
         Ok(Self { cols, data })
     }
 
+    /// Checks and wraps single-precision `data` (`data.len() / cols` rows of
+    /// `cols` entries) without a double-precision copy; entries below
+    /// `f32::MIN_POSITIVE` become 0, as in [`LikelihoodRows::new`].
+    ///
+    /// Errors: as [`LikelihoodRows::new`] (a NaN, infinite or negative entry is
+    /// [`FilterError::InvalidLikelihood`]).
+    pub fn from_f32(cols: usize, mut data: Vec<f32>) -> Result<Self> {
+        if cols == 0 || !data.len().is_multiple_of(cols) {
+            return Err(FilterError::ShapeMismatch {
+                what: "likelihood table",
+                expected: cols.max(1) * (data.len() / cols.max(1)),
+                found: data.len(),
+            });
+        }
+        if let Some(pos) = data.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
+            return Err(FilterError::InvalidLikelihood {
+                index: pos % cols,
+                value: f64::from(data[pos]),
+            });
+        }
+        for v in &mut data {
+            if *v < f32::MIN_POSITIVE {
+                *v = 0.0;
+            }
+        }
+        Ok(Self { cols, data })
+    }
+
     /// Number of rows.
     pub fn rows(&self) -> usize {
         self.data.len() / self.cols
@@ -90,7 +118,7 @@ impl Belief {
     pub fn update_checked(&mut self, row: CheckedRow<'_>) -> Result<f64> {
         self.check_row("likelihood row", row.0.len())?;
         let total = kernel::weigh_linear_f32(&self.probs, row.0, &mut self.scratch);
-        self.commit_scratch(total)?;
+        self.commit_scratch(total, true)?;
         Ok(total.ln())
     }
 }
@@ -142,6 +170,22 @@ mod tests {
             Err(FilterError::DegenerateBelief { .. })
         ));
         assert_eq!(b, Belief::uniform(&space()));
+    }
+
+    #[test]
+    fn single_precision_tables_match_and_reject_bad_entries() {
+        let wide = vec![1.0, 0.5, 1e-39, 0.0, 3.0, 2.0];
+        let narrow: Vec<f32> = wide.iter().map(|&v| v as f32).collect();
+        assert_eq!(
+            LikelihoodRows::from_f32(3, narrow).unwrap(),
+            LikelihoodRows::new(3, wide).unwrap()
+        );
+        assert!(matches!(
+            LikelihoodRows::from_f32(2, vec![1.0, 0.5, f32::NAN, 1.0]),
+            Err(FilterError::InvalidLikelihood { index: 0, .. })
+        ));
+        assert!(LikelihoodRows::from_f32(2, vec![1.0, -0.5]).is_err());
+        assert!(LikelihoodRows::from_f32(2, vec![1.0; 3]).is_err());
     }
 
     proptest! {

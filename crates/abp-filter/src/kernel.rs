@@ -38,19 +38,128 @@ pub(crate) fn argmax(xs: &[f64]) -> (usize, f64) {
 }
 
 /// `out[n] = prior[n] * lik[n]`; returns the sum of `out`. All slices have one length.
+///
+/// One pass: the products are summed as they are written, lane by lane in the
+/// order of [`sum`], so the total is bit-identical to `sum(out)` afterwards.
 pub(crate) fn weigh_linear(prior: &[f64], lik: &[f64], out: &mut [f64]) -> f64 {
-    for ((o, &p), &l) in out.iter_mut().zip(prior).zip(lik) {
-        *o = p * l;
-    }
-    sum(out)
+    weigh_sum(prior, lik, out, |l| l)
 }
 
-/// `out[n] = prior[n] * lik[n]` with a single-precision row; returns the sum of `out`.
+/// `out[n] = prior[n] * lik[n]` with a single-precision row; returns the sum of
+/// `out` (one pass, bit-identical to `sum(out)` afterwards).
 pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f64 {
-    for ((o, &p), &l) in out.iter_mut().zip(prior).zip(lik) {
-        *o = p * f64::from(l);
+    weigh_sum(prior, lik, out, f64::from)
+}
+
+/// The fused multiply-and-sum pass of [`weigh_linear`] and [`weigh_linear_f32`].
+#[inline(always)]
+fn weigh_sum<T: Copy>(prior: &[f64], lik: &[T], out: &mut [f64], wide: impl Fn(T) -> f64) -> f64 {
+    let n = out.len().min(prior.len()).min(lik.len());
+    let (prior, lik, out) = (&prior[..n], &lik[..n], &mut out[..n]);
+    let (pc, pt) = prior.as_chunks::<LANES>();
+    let (lc, lt) = lik.as_chunks::<LANES>();
+    let (oc, ot) = out.as_chunks_mut::<LANES>();
+    let mut acc = [0.0; LANES];
+    for ((o, p), l) in oc.iter_mut().zip(pc).zip(lc) {
+        for k in 0..LANES {
+            o[k] = p[k] * wide(l[k]);
+            acc[k] += o[k];
+        }
     }
-    sum(out)
+    for ((o, &p), &l) in ot.iter_mut().zip(pt).zip(lt) {
+        *o = p * wide(l);
+    }
+    reduce(acc) + ot.iter().sum::<f64>()
+}
+
+/// Marginals of a location-major joint belief (paper 000, Eqs. (5)-(6)) and
+/// their MAP indices (Eqs. (7)-(8), ties to the lowest index).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Marginals {
+    /// `P(x_l | z_{1:t})`, length `N_loc`.
+    pub(crate) location: Vec<f64>,
+    /// `P(w_i | z_{1:t})`, length `N_id`.
+    pub(crate) identity: Vec<f64>,
+    /// `argmax_l` of `location`.
+    pub(crate) map_location: usize,
+    /// `argmax_i` of `identity`.
+    pub(crate) map_identity: usize,
+}
+
+impl Marginals {
+    pub(crate) fn new(n_loc: usize, n_id: usize) -> Self {
+        Self {
+            location: vec![0.0; n_loc],
+            identity: vec![0.0; n_id],
+            map_location: 0,
+            map_identity: 0,
+        }
+    }
+}
+
+/// Multiplies every entry of `xs` (location-major, `N_id` per location) by
+/// `factor` and writes both marginals of the result into `m`, in one pass.
+///
+/// Each marginal entry is summed in the order of the separate loops it replaces
+/// (`P(x_l)`: over `i` within location `l`; `P(w_i)`: over `l` in ascending
+/// order, from 0), so the values are bit-identical to scaling first and
+/// marginalising afterwards. Small `N_id` (1-8) use a register accumulator.
+pub(crate) fn scale_with_marginals(xs: &mut [f64], factor: f64, m: &mut Marginals) {
+    match m.identity.len() {
+        1 => scale_marg_n::<1>(xs, factor, m),
+        2 => scale_marg_n::<2>(xs, factor, m),
+        3 => scale_marg_n::<3>(xs, factor, m),
+        4 => scale_marg_n::<4>(xs, factor, m),
+        5 => scale_marg_n::<5>(xs, factor, m),
+        6 => scale_marg_n::<6>(xs, factor, m),
+        7 => scale_marg_n::<7>(xs, factor, m),
+        8 => scale_marg_n::<8>(xs, factor, m),
+        _ => scale_marg_any(xs, factor, m),
+    }
+    m.map_identity = argmax(&m.identity).0;
+}
+
+fn scale_marg_n<const N: usize>(xs: &mut [f64], factor: f64, m: &mut Marginals) {
+    let mut id = [0.0; N];
+    let mut best = (0, f64::NEG_INFINITY);
+    let (rows, _) = xs.as_chunks_mut::<N>();
+    for (l, (row, loc)) in rows.iter_mut().zip(m.location.iter_mut()).enumerate() {
+        let mut s = 0.0;
+        for i in 0..N {
+            row[i] *= factor;
+            s += row[i];
+            id[i] += row[i];
+        }
+        *loc = s;
+        if s > best.1 {
+            best = (l, s);
+        }
+    }
+    m.identity.copy_from_slice(&id);
+    m.map_location = best.0;
+}
+
+fn scale_marg_any(xs: &mut [f64], factor: f64, m: &mut Marginals) {
+    let n_id = m.identity.len();
+    m.identity.fill(0.0);
+    let mut best = (0, f64::NEG_INFINITY);
+    for (l, (row, loc)) in xs
+        .chunks_exact_mut(n_id)
+        .zip(m.location.iter_mut())
+        .enumerate()
+    {
+        let mut s = 0.0;
+        for (x, id) in row.iter_mut().zip(m.identity.iter_mut()) {
+            *x *= factor;
+            s += *x;
+            *id += *x;
+        }
+        *loc = s;
+        if s > best.1 {
+            best = (l, s);
+        }
+    }
+    m.map_location = best.0;
 }
 
 /// Smallest and largest entries of `xs` (`+inf`, `-inf` if empty) and a probe

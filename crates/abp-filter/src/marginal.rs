@@ -1,4 +1,8 @@
 //! Marginal 'where' and 'what' posteriors (paper 000, Eqs. (5)-(6)) and MAP estimates.
+//!
+//! After a Bayes update the marginals and MAP indices were already computed in
+//! the update's normalisation pass (bit-identical to the loops below), so the
+//! accessors copy them; after a shift or reset they are computed from the belief.
 
 use crate::{Belief, Result};
 
@@ -9,6 +13,10 @@ impl Belief {
     /// Errors with [`crate::FilterError::ShapeMismatch`] when `out` has the wrong length.
     pub fn location_marginal_into(&self, out: &mut [f64]) -> Result<()> {
         self.check_out("location marginal", out.len(), self.n_loc)?;
+        if self.marginals_valid {
+            out.copy_from_slice(&self.marginals.location);
+            return Ok(());
+        }
         if self.n_id == 1 {
             out.copy_from_slice(&self.probs);
             return Ok(());
@@ -25,6 +33,10 @@ impl Belief {
     /// Errors with [`crate::FilterError::ShapeMismatch`] when `out` has the wrong length.
     pub fn identity_marginal_into(&self, out: &mut [f64]) -> Result<()> {
         self.check_out("identity marginal", out.len(), self.n_id)?;
+        if self.marginals_valid {
+            out.copy_from_slice(&self.marginals.identity);
+            return Ok(());
+        }
         out.fill(0.0);
         for row in self.probs.chunks_exact(self.n_id) {
             for (o, &p) in out.iter_mut().zip(row) {
@@ -53,6 +65,9 @@ impl Belief {
     /// MAP flat location `argmax_l P(x_l | z_{1:t})` (paper 000, Eq. (8));
     /// ties go to the lowest index. No allocation.
     pub fn map_location(&self) -> usize {
+        if self.marginals_valid {
+            return self.marginals.map_location;
+        }
         let mut best = (0, f64::NEG_INFINITY);
         for (l, row) in self.probs.chunks_exact(self.n_id).enumerate() {
             let m: f64 = row.iter().sum();
@@ -66,6 +81,9 @@ impl Belief {
     /// MAP identity `argmax_i P(w_i | z_{1:t})` (paper 000, Eq. (7));
     /// ties go to the lowest index. No allocation.
     pub fn map_identity(&self) -> usize {
+        if self.marginals_valid {
+            return self.marginals.map_identity;
+        }
         let mut best = (0, f64::NEG_INFINITY);
         for i in 0..self.n_id {
             let m: f64 = self.probs[i..].iter().step_by(self.n_id).sum();

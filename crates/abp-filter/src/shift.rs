@@ -83,7 +83,7 @@ impl Belief {
             }
         }
         let total = kernel::sum(&self.scratch);
-        self.commit_scratch(total)
+        self.commit_scratch(total, false)
     }
 }
 

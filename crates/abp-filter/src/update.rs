@@ -29,7 +29,7 @@ impl Belief {
             return Err(FilterError::NonFiniteLogLikelihood { index, value });
         }
         let total = kernel::weigh_log(&self.probs, log_lik, max, &mut self.scratch);
-        self.commit_scratch(total)?;
+        self.commit_scratch(total, true)?;
         Ok(total.ln() + max)
     }
 
@@ -58,7 +58,7 @@ impl Belief {
             return Err(FilterError::InvalidLikelihood { index, value });
         }
         let total = kernel::weigh_linear(&self.probs, lik, &mut self.scratch);
-        self.commit_scratch(total)?;
+        self.commit_scratch(total, true)?;
         Ok(total.ln())
     }
 }

@@ -1,7 +1,7 @@
 //! Property tests of the public filter API: the invariants paper 000 Eqs. (3)-(10) promise.
 
 use abp_core::{ClassMove, ClassSpace, Identity, LocationAxis};
-use abp_filter::{Belief, move_decision, stop_decision};
+use abp_filter::{Belief, LikelihoodRows, move_decision, stop_decision};
 use proptest::prelude::*;
 
 const TOL: f64 = 1e-12;
@@ -83,7 +83,116 @@ fn naive_shift(s: &ClassSpace, p: &[f64], mv: &ClassMove) -> Vec<f64> {
     out.iter().map(|x| x / total).collect()
 }
 
+/// The unfused marginals of `b.probs()`: one plain loop per quantity, in the
+/// summation order the filter promises (`P(x_l)`: over `i`; `P(w_i)`: over `l`
+/// ascending), and first-maximum MAP indices.
+fn naive_marginals(b: &Belief) -> (Vec<f64>, Vec<f64>, usize, usize) {
+    let (n_loc, n_id) = (b.n_loc(), b.n_id());
+    let mut loc = vec![0.0; n_loc];
+    let mut id = vec![0.0; n_id];
+    for l in 0..n_loc {
+        for i in 0..n_id {
+            let p = b.prob(l, i).unwrap();
+            loc[l] += p;
+            id[i] += p;
+        }
+    }
+    let first_max = |m: &[f64]| {
+        let mut best = (0, f64::NEG_INFINITY);
+        for (k, &v) in m.iter().enumerate() {
+            if v > best.1 {
+                best = (k, v);
+            }
+        }
+        best.0
+    };
+    let (ml, mi) = (first_max(&loc), first_max(&id));
+    (loc, id, ml, mi)
+}
+
+/// Like [`case`] but with up to 11 identities (the fused kernel has a register
+/// path for 1-8 identities and a general one above).
+fn wide_case(rows: usize) -> impl Strategy<Value = (ClassSpace, Vec<Vec<f64>>, Vec<ClassMove>)> {
+    (prop::collection::vec(1usize..=5, 0..=2), 1usize..=11).prop_flat_map(move |(classes, n_id)| {
+        let s = space(&classes, n_id);
+        let n = s.len();
+        let k = classes.len();
+        (
+            Just(s),
+            prop::collection::vec(prop::collection::vec(-30.0f64..5.0, n), rows),
+            prop::collection::vec(
+                prop::collection::vec(-3i64..=3, k).prop_map(|d| ClassMove::new(&d).unwrap()),
+                rows,
+            ),
+        )
+    })
+}
+
 proptest! {
+    /// The marginals and MAP indices computed in the update's normalisation pass
+    /// (fused kernel) equal, bit for bit, the unfused loops over the belief, after
+    /// every kind of update and after shifts (where they are recomputed).
+    #[test]
+    fn fused_marginals_equal_the_unfused_loops((s, rows, moves) in wide_case(5)) {
+        let mut b = Belief::uniform(&s);
+        let check = |b: &Belief| -> Result<(), TestCaseError> {
+            let (loc, id, ml, mi) = naive_marginals(b);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            prop_assert_eq!(bits(&b.location_marginal()), bits(&loc));
+            prop_assert_eq!(bits(&b.identity_marginal()), bits(&id));
+            prop_assert_eq!(b.map_location(), ml);
+            prop_assert_eq!(b.map_identity(), mi);
+            Ok(())
+        };
+        for (k, (row, mv)) in rows.iter().zip(&moves).enumerate() {
+            let max = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let lik: Vec<f64> = row.iter().map(|v| (v - max).exp()).collect();
+            match k % 3 {
+                0 => {
+                    b.update_log(row).unwrap();
+                }
+                1 => {
+                    b.update_lik(&lik).unwrap();
+                }
+                _ => {
+                    let table = LikelihoodRows::new(lik.len(), lik.clone()).unwrap();
+                    b.update_checked(table.row(0).unwrap()).unwrap();
+                }
+            }
+            check(&b)?;
+            b.shift(mv).unwrap();
+            check(&b)?;
+        }
+        b.reset();
+        check(&b)?;
+    }
+
+    /// The fused multiply-and-sum update gives the belief of multiplying and
+    /// normalising in separate passes (bit for bit).
+    #[test]
+    fn fused_update_equals_the_unfused_passes((s, rows, _) in wide_case(3)) {
+        let mut b = Belief::uniform(&s);
+        for row in &rows {
+            let max = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let lik: Vec<f64> = row.iter().map(|v| (v - max).exp()).collect();
+            let prior = b.probs().to_vec();
+            let product: Vec<f64> = prior.iter().zip(&lik).map(|(p, l)| p * l).collect();
+            // `sum` of the filter: 8 lane sums over whole chunks, a fixed-order reduction, then the tail.
+            let chunks = product.len() / 8 * 8;
+            let mut acc = [0.0; 8];
+            for (k, v) in product[..chunks].iter().enumerate() {
+                acc[k % 8] += v;
+            }
+            let total = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
+                + product[chunks..].iter().sum::<f64>();
+            let inv = 1.0 / total;
+            let want: Vec<u64> = product.iter().map(|p| (p * inv).to_bits()).collect();
+            let log_marginal = b.update_lik(&lik).unwrap();
+            prop_assert_eq!(b.probs().iter().map(|p| p.to_bits()).collect::<Vec<_>>(), want);
+            prop_assert_eq!(log_marginal.to_bits(), total.ln().to_bits());
+        }
+    }
+
     #[test]
     fn belief_stays_normalised_through_updates_and_shifts((s, rows, moves) in case(6, 6)) {
         let mut b = Belief::uniform(&s);
