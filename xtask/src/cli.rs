@@ -169,4 +169,8 @@ pub(crate) struct BenchArgs {
     /// Worker threads.
     #[arg(long)]
     pub(crate) threads: Option<usize>,
+    /// Also time the vectorised numpy reference (`bench/solid_numpy.py`) on the
+    /// 2-D comparison sweep (12 theta_id x 3 theta_loc) and print the ratios.
+    #[arg(long)]
+    pub(crate) compare_numpy: bool,
 }

@@ -3,6 +3,7 @@
 //! Every command here parses arguments, calls one library function and prints
 //! its outcome; the algorithms live in the library crates.
 
+mod bench;
 mod cli;
 mod dataset;
 mod likelihood;
@@ -12,17 +13,24 @@ mod sweep;
 use clap::Parser;
 
 fn main() -> anyhow::Result<()> {
+    // RUST_LOG is one level (error, warn, info, debug, trace, off); default info.
+    let level = std::env::var("RUST_LOG")
+        .ok()
+        .and_then(|v| {
+            v.trim()
+                .parse::<tracing_subscriber::filter::LevelFilter>()
+                .ok()
+        })
+        .unwrap_or(tracing_subscriber::filter::LevelFilter::INFO);
     tracing_subscriber::fmt()
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "info".into()),
-        )
+        .with_max_level(level)
         .with_writer(std::io::stderr)
         .init();
     match cli::Cli::parse().command {
         cli::Command::Sweep(args) => sweep::run(*args),
         cli::Command::Likelihood(args) => likelihood::run(args),
         cli::Command::Dataset(args) => dataset::run(args),
-        cli::Command::Bench(args) => sweep::bench(args),
+        cli::Command::Bench(args) => bench::run(args),
     }
 }
 

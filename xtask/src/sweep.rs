@@ -10,7 +10,7 @@ use abp_experiment::rl::{FixationSet, RlSweepConfig, run_rl_sweep};
 use abp_experiment::solid::{SweepOptions, merge_solid, run_solid_sweep};
 use anyhow::bail;
 
-use crate::cli::{BenchArgs, SweepArgs, SweepSub};
+use crate::cli::{SweepArgs, SweepSub};
 use crate::likelihood::model_params;
 use crate::progress::Progress;
 use crate::{git_revision, workspace_root};
@@ -225,36 +225,5 @@ pub(crate) fn run(args: SweepArgs) -> anyhow::Result<()> {
         print!("{}", checks_text(&outcome.checks));
         println!("report: {}", outcome.out.join("report.html").display());
     }
-    Ok(())
-}
-
-pub(crate) fn bench(args: BenchArgs) -> anyhow::Result<()> {
-    let out = workspace_root().join("results").join("bench-solid");
-    if out.exists() {
-        std::fs::remove_dir_all(&out)?;
-    }
-    let config = SolidSweepConfig {
-        trials: args.trials,
-        ..SolidSweepConfig::default()
-    };
-    let options = SweepOptions {
-        out,
-        resume: false,
-        shard: None,
-        threads: args.threads,
-        git_revision: git_revision(),
-        datasets_root: workspace_root().join("datasets"),
-    };
-    let outcome = run_solid_sweep(&config, &options, &abp_experiment::Silent)?;
-    let trials: u64 = outcome
-        .results
-        .iter()
-        .map(|r| r.overall.first().map_or(0, |s| s.taps.n))
-        .sum();
-    let configs: usize = outcome.results.iter().map(|r| r.theta_id.len()).sum();
-    println!(
-        "default SOLID sweep: {configs} configurations, {trials} trajectories, Monte Carlo {:.2} s (target <= 5 s)",
-        outcome.monte_carlo_s
-    );
     Ok(())
 }

@@ -17,26 +17,54 @@ pub struct LikelihoodTable {
 }
 
 impl LikelihoodTable {
-    /// Exponentiates a log-likelihood matrix row by row (max-subtracted).
+    /// Exponentiates a log-likelihood matrix row by row (max-subtracted), rows
+    /// in parallel (rayon), straight into the single-precision table.
     pub fn from_log(matrix: &LikelihoodMatrix) -> Result<Self> {
+        use rayon::prelude::*;
         let (rows, cols) = (matrix.rows(), matrix.cols());
-        let mut data = Vec::with_capacity(rows * cols);
-        for t in 0..rows {
-            let row = matrix.row(t);
-            let max = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            if !max.is_finite() {
-                return Err(ExperimentError::NonFiniteLikelihood { row: t });
-            }
-            // Entries below 1e-300 are flushed to 0: subnormal arithmetic is slow,
-            // and such a class is out of the running for the rest of the episode anyway.
-            data.extend(row.iter().map(|&ll| {
-                let v = (ll - max).exp();
-                if v < 1e-300 { 0.0 } else { v }
-            }));
+        if cols == 0 {
+            // A table without columns is a shape error (from `from_f32`).
+            return Ok(Self {
+                rows: LikelihoodRows::from_f32(0, Vec::new())?,
+            });
         }
+        let mut data = vec![0.0f32; rows * cols];
+        data.par_chunks_mut(cols)
+            .zip(matrix.as_slice().par_chunks(cols))
+            .enumerate()
+            .try_for_each(|(t, (out, row))| {
+                let max = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                if !max.is_finite() {
+                    return Err(ExperimentError::NonFiniteLikelihood { row: t });
+                }
+                // Entries below 1e-300 are flushed to 0: subnormal arithmetic is slow,
+                // and such a class is out of the running for the rest of the episode anyway.
+                for (o, &ll) in out.iter_mut().zip(row) {
+                    let v = (ll - max).exp();
+                    *o = if v < 1e-300 { 0.0 } else { v as f32 };
+                }
+                Ok(())
+            })
+            .map_err(|e| match e {
+                // The first failing row in table order, whatever the thread schedule.
+                ExperimentError::NonFiniteLikelihood { .. } => {
+                    let t = (0..rows)
+                        .find(|&t| {
+                            !matrix
+                                .row(t)
+                                .iter()
+                                .copied()
+                                .fold(f64::NEG_INFINITY, f64::max)
+                                .is_finite()
+                        })
+                        .unwrap_or(0);
+                    ExperimentError::NonFiniteLikelihood { row: t }
+                }
+                other => other,
+            })?;
         // Checked once here, so the Bayes updates of the replay trust the rows.
         Ok(Self {
-            rows: LikelihoodRows::new(cols, data)?,
+            rows: LikelihoodRows::from_f32(cols, data)?,
         })
     }
 

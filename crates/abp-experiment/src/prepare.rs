@@ -57,14 +57,23 @@ pub struct Prepared {
     pub setup: ReplaySetup,
     /// Seconds spent reading, training and computing likelihoods.
     pub seconds: f64,
+    /// Where those seconds went: (step, seconds) in order.
+    pub phases: Vec<(&'static str, f64)>,
 }
 
 /// Reads `dir`, checks the test split has every class, trains the model and
 /// computes the test split's likelihood rows.
 pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
     let start = Instant::now();
+    let mut phases = Vec::new();
+    let mut lap = Instant::now();
+    let mut mark = |what: &'static str| {
+        phases.push((what, lap.elapsed().as_secs_f64()));
+        lap = Instant::now();
+    };
     let params = model.check()?;
     let dataset = Dataset::read(dir)?;
+    mark("read dataset");
     let missing = dataset.missing_classes(Split::Test);
     if let Some(first) = missing.first() {
         return Err(ExperimentError::MissingClasses {
@@ -75,9 +84,14 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
         });
     }
     let checksum = abp_data::checksum(dir)?;
+    mark("dataset checksum");
     let model = HistogramModel::train(&dataset.space, &dataset.train, &params)?;
+    mark("train model");
     let matrix = model.likelihood_matrix(&dataset.test)?;
+    mark("likelihood matrix");
     let table = LikelihoodTable::from_log(&matrix)?;
+    drop(matrix);
+    mark("likelihood table");
     let setup = ReplaySetup {
         space: dataset.space.clone(),
         index: Arc::new(ReplayIndex::new(
@@ -87,6 +101,7 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
         table: Arc::new(table),
         predictor: None,
     };
+    mark("replay index");
     Ok(Prepared {
         dir: dir.to_path_buf(),
         dataset,
@@ -94,6 +109,7 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
         model,
         setup,
         seconds: start.elapsed().as_secs_f64(),
+        phases,
     })
 }
 

@@ -92,25 +92,41 @@ pub fn per_location_csv(space: &ClassSpace, results: &[SteeringResult]) -> Resul
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(header(space, &first_ref, &STAT_COLUMNS))
         .map_err(csv_err)?;
-    for r in results {
-        for (j, per_loc) in r.per_location.iter().enumerate() {
-            for (l, s) in per_loc.iter().enumerate() {
-                let mut rec = vec![
-                    r.theta_id[j].to_string(),
-                    r.steering.theta_loc().to_string(),
-                    r.steering.sigma().to_string(),
-                    r.steering.policy_name().to_string(),
-                    l.to_string(),
-                ];
-                rec.extend(
-                    grid.axes()
-                        .iter()
-                        .enumerate()
-                        .map(|(a, axis)| axis.value(grid.coord(l, a)).to_string()),
-                );
-                rec.extend(stats_fields(s));
-                w.write_record(rec).map_err(csv_err)?;
-            }
+    let mut out = w.into_inner().map_err(csv_err)?;
+    // One block of rows per configuration, formatted in parallel and joined in
+    // order: the same bytes as writing the rows one after the other.
+    use rayon::prelude::*;
+    let blocks: Vec<Vec<u8>> = results
+        .par_iter()
+        .map(|r| per_location_rows(space, r))
+        .collect::<Result<_>>()?;
+    for block in blocks {
+        out.extend_from_slice(&block);
+    }
+    Ok(out)
+}
+
+/// The `per_location.csv` rows of one configuration (no header).
+fn per_location_rows(space: &ClassSpace, r: &SteeringResult) -> Result<Vec<u8>> {
+    let grid = space.location();
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for (j, per_loc) in r.per_location.iter().enumerate() {
+        for (l, s) in per_loc.iter().enumerate() {
+            let mut rec = vec![
+                r.theta_id[j].to_string(),
+                r.steering.theta_loc().to_string(),
+                r.steering.sigma().to_string(),
+                r.steering.policy_name().to_string(),
+                l.to_string(),
+            ];
+            rec.extend(
+                grid.axes()
+                    .iter()
+                    .enumerate()
+                    .map(|(a, axis)| axis.value(grid.coord(l, a)).to_string()),
+            );
+            rec.extend(stats_fields(s));
+            w.write_record(rec).map_err(csv_err)?;
         }
     }
     w.into_inner().map_err(csv_err)

@@ -104,6 +104,8 @@ pub struct SolidOutcome {
     pub checks: Vec<Check>,
     /// Seconds of Monte Carlo in this run.
     pub monte_carlo_s: f64,
+    /// Where this run's time went: (step, seconds) in order (docs/performance.md).
+    pub phases: Vec<(&'static str, f64)>,
 }
 
 fn label(result_index: usize, steering: &crate::config::Steering) -> String {
@@ -121,8 +123,11 @@ pub fn run_solid_sweep(
     options: &SweepOptions,
     observer: &dyn SweepObserver,
 ) -> Result<SolidOutcome> {
+    let lap = Instant::now();
     let dir = resolve_dataset(&config.dataset, &options.datasets_root)?;
+    let mut phases = vec![("resolve dataset", lap.elapsed().as_secs_f64())];
     let mut prepared = prepare_replay(&dir, &config.model)?;
+    phases.extend(prepared.phases.iter().copied());
     let resolved = config.resolve(&prepared.setup.space)?;
     if resolved
         .steering
@@ -186,6 +191,9 @@ pub fn run_solid_sweep(
     observer.planned(owned.len(), resolved.trials);
     let pool = build_pool(options.threads)?;
     let mc_start = Instant::now();
+    // Results run here are kept (not read back from their files for the tables).
+    let mut fresh: Vec<Option<SteeringResult>> = vec![None; resolved.steering.len()];
+    let mut saving = 0.0;
     for &i in &owned {
         let steering = &resolved.steering[i];
         let name = label(i, steering);
@@ -201,36 +209,61 @@ pub fn run_solid_sweep(
         let start = Instant::now();
         let result =
             pool.install(|| run_steering_observed(&prepared.setup, steering, &params, observer))?;
-        write_ron(&file, &result)?;
+        let save = Instant::now();
+        // Compact RON (read back only to resume or merge): smaller and faster than pretty RON.
+        let text = ron::to_string(&result).map_err(|e| ExperimentError::CorruptResults {
+            path: file.clone(),
+            reason: e.to_string(),
+        })?;
+        write_atomic(&file, text.as_bytes())?;
+        fresh[i] = Some(result);
         let secs = start.elapsed().as_secs_f64();
         manifest.timings.configs_s[i] = Some(secs);
         write_ron(&out.manifest(), &manifest)?;
+        saving += save.elapsed().as_secs_f64();
         observer.finished(i, &name, secs);
     }
     manifest.timings.monte_carlo_s = mc_start.elapsed().as_secs_f64();
     write_ron(&out.manifest(), &manifest)?;
     let monte_carlo_s = manifest.timings.monte_carlo_s;
+    phases.push(("Monte Carlo (without saving)", monte_carlo_s - saving));
+    phases.push(("save configuration results (RON)", saving));
     if options.shard.is_some() {
         return Ok(SolidOutcome {
             out: options.out.clone(),
             results: Vec::new(),
             checks: Vec::new(),
             monte_carlo_s,
+            phases,
         });
     }
-    let results = load_results(&out, &resolved)?;
-    let checks = finalize(&out, &manifest, &results)?;
+    let lap = Instant::now();
+    let results = load_results(&out, &resolved, fresh)?;
+    phases.push(("load resumed results", lap.elapsed().as_secs_f64()));
+    let checks = finalize_timed(&out, &manifest, &results, &mut phases)?;
     Ok(SolidOutcome {
         out: options.out.clone(),
         results,
         checks,
         monte_carlo_s,
+        phases,
     })
 }
 
-fn load_results(out: &OutputDir, resolved: &ResolvedSolidSweep) -> Result<Vec<SteeringResult>> {
-    (0..resolved.steering.len())
-        .map(|i| read_ron(&out.config_file(i)))
+/// Every configuration's results: those run now from memory, the others from their files.
+fn load_results(
+    out: &OutputDir,
+    resolved: &ResolvedSolidSweep,
+    fresh: Vec<Option<SteeringResult>>,
+) -> Result<Vec<SteeringResult>> {
+    fresh
+        .into_iter()
+        .take(resolved.steering.len())
+        .enumerate()
+        .map(|(i, r)| match r {
+            Some(r) => Ok(r),
+            None => read_ron(&out.config_file(i)),
+        })
         .collect()
 }
 
@@ -240,13 +273,31 @@ pub fn finalize(
     manifest: &SolidManifest,
     results: &[SteeringResult],
 ) -> Result<Vec<Check>> {
+    finalize_timed(out, manifest, results, &mut Vec::new())
+}
+
+/// [`finalize`], appending the time of each step to `phases`.
+fn finalize_timed(
+    out: &OutputDir,
+    manifest: &SolidManifest,
+    results: &[SteeringResult],
+    phases: &mut Vec<(&'static str, f64)>,
+) -> Result<Vec<Check>> {
     let space = &manifest.space;
+    let mut lap = Instant::now();
+    let mut mark = |phases: &mut Vec<(&'static str, f64)>, what: &'static str| {
+        phases.push((what, lap.elapsed().as_secs_f64()));
+        lap = Instant::now();
+    };
     write_atomic(&out.file("results.csv"), &results_csv(space, results)?)?;
+    mark(phases, "results.csv");
     write_atomic(
         &out.file("per_location.csv"),
         &per_location_csv(space, results)?,
     )?;
+    mark(phases, "per_location.csv");
     let figures = figures::draw_all(out, space, &manifest.config, results)?;
+    mark(phases, "figures");
     let checks = solid_checks(space, results);
     let mut report = Report::new(
         "abp SOLID sweep",
@@ -274,6 +325,7 @@ pub fn finalize(
     let (header, rows) = summary_table(space, results);
     report.table(&header, &rows);
     write_atomic(&out.file("report.html"), report.html().as_bytes())?;
+    mark(phases, "checks and report");
     Ok(checks)
 }
 
@@ -378,5 +430,6 @@ pub fn merge_solid(shards: &[PathBuf], out: &Path) -> Result<SolidOutcome> {
         results,
         checks,
         monte_carlo_s: manifest.timings.monte_carlo_s,
+        phases: Vec::new(),
     })
 }
