@@ -4,7 +4,7 @@
 use std::hint::black_box;
 
 use abp_core::{ClassMove, ClassSpace, Identity, LocationAxis};
-use abp_filter::{Belief, move_decision, stop_decision};
+use abp_filter::{Belief, LikelihoodRows, move_decision, stop_decision};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn space() -> ClassSpace {
@@ -122,5 +122,69 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(filter, benches);
+/// One replayed contact as the SOLID Monte Carlo makes it, against the memory
+/// bound of reading its likelihood row (docs/performance.md).
+///
+/// The table has the shape of `solid-2d`'s test split (10,000 rows x 1,000
+/// classes, `f32`, 40 MB: larger than the last-level cache), rows visited in
+/// a pseudo-random order as the replay draws them.
+fn contact_benches(c: &mut Criterion) {
+    let s = space();
+    let n = s.len();
+    let rows = 10_000;
+    let mut data = Vec::with_capacity(rows * n);
+    for t in 0..rows {
+        // Likelihood rows of the class `t / 10` (10 taps per class), peaked there.
+        data.extend(linear(&row(n, (t / 10 * 7919) % n)));
+    }
+    let table = LikelihoodRows::new(n, data).unwrap();
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next_row = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state % rows as u64) as usize
+    };
+    let mut g = c.benchmark_group("contact_1000");
+    // The bound: stream one random 4 KB row from memory (16 independent lane
+    // sums, so the loop waits on memory, not on one addition chain).
+    g.bench_function("read_row_only", |b| {
+        b.iter(|| {
+            let r = table.row(next_row()).unwrap();
+            let (chunks, tail) = r.values().as_chunks::<16>();
+            let mut acc = [0.0f32; 16];
+            for c in chunks {
+                for k in 0..16 {
+                    acc[k] += c[k];
+                }
+            }
+            acc.iter().sum::<f32>() + tail.iter().sum::<f32>()
+        })
+    });
+    let mut belief = Belief::uniform(&s);
+    let mut loc = vec![0.0; s.n_loc()];
+    let mut id = vec![0.0; s.n_id()];
+    let mv = ClassMove::new(&[1, 0]).unwrap();
+    let back = mv.reversed();
+    let mut flip = false;
+    // update + identity marginal + location marginal (policy) + shift: one contact of the loop.
+    g.bench_function("update_marginals_shift", |b| {
+        b.iter(|| {
+            if belief
+                .update_checked(table.row(next_row()).unwrap())
+                .is_err()
+            {
+                belief.reset();
+            }
+            belief.identity_marginal_into(&mut id).unwrap();
+            belief.location_marginal_into(&mut loc).unwrap();
+            flip = !flip;
+            belief.shift(if flip { &mv } else { &back }).unwrap();
+            black_box(belief.map_identity())
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(filter, benches, contact_benches);
 criterion_main!(filter);
