@@ -51,7 +51,8 @@ pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f
     weigh_sum(prior, lik, out, f64::from)
 }
 
-/// The fused multiply-and-sum pass of [`weigh_linear`] and [`weigh_linear_f32`].
+/// The fused multiply-and-sum pass of [`weigh_linear`] and [`weigh_linear_f32`]:
+/// the product of [P000 Eq. 3] and its normaliser [P000 Eq. 4].
 #[inline(always)]
 fn weigh_sum<T: Copy>(prior: &[f64], lik: &[T], out: &mut [f64], wide: impl Fn(T) -> f64) -> f64 {
     let n = out.len().min(prior.len()).min(lik.len());
@@ -72,8 +73,8 @@ fn weigh_sum<T: Copy>(prior: &[f64], lik: &[T], out: &mut [f64], wide: impl Fn(T
     reduce(acc) + ot.iter().sum::<f64>()
 }
 
-/// Marginals of a location-major joint belief (paper 000, Eqs. (5)-(6)) and
-/// their MAP indices (Eqs. (7)-(8), ties to the lowest index).
+/// Marginals of a location-major joint belief [P000 Eqs. 5-6] and their MAP
+/// indices (as used by [P000 Eqs. 7-8], ties to the lowest index).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Marginals {
     /// `P(x_l | z_{1:t})`, length `N_loc`.
@@ -98,7 +99,8 @@ impl Marginals {
 }
 
 /// Multiplies every entry of `xs` (location-major, `N_id` per location) by
-/// `factor` and writes both marginals of the result into `m`, in one pass.
+/// `factor` (the normalisation of [P000 Eq. 3]) and writes both marginals of
+/// the result [P000 Eqs. 5-6] into `m`, in one pass.
 ///
 /// Each marginal entry is summed in the order of the separate loops it replaces
 /// (`P(x_l)`: over `i` within location `l`; `P(w_i)`: over `l` in ascending
