@@ -378,14 +378,20 @@ struct PartIn<T> {
 /// identity it belongs to: `(run: "fnv1a64:...", shard: ..., part: ...)`.
 pub fn write_part<T: Serialize>(path: &Path, identity: &RunIdentity, part: &T) -> Result<()> {
     let fingerprint = identity.fingerprint();
-    write_ron(
-        path,
-        &PartOut {
-            run: &fingerprint,
-            shard: identity.shard,
-            part,
-        },
-    )
+    let envelope = PartOut {
+        run: &fingerprint,
+        shard: identity.shard,
+        part,
+    };
+    // Compact RON: part files are read back only to resume or merge, and the
+    // SOLID sweep's are 30 MB pretty-printed against 7.6 MB compact.
+    let text = ron_options()
+        .to_string(&envelope)
+        .map_err(|e| ExperimentError::CorruptResults {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+    write_atomic(path, text.as_bytes())
 }
 
 /// Reads a part file written by [`write_part`] for `identity`.
