@@ -1,0 +1,36 @@
+"""abp: active Bayesian perception for robot touch, from Python.
+
+numpy bindings of the abp Rust workspace:
+
+- :func:`read_dataset` / :class:`Dataset` — the on-disk dataset format as numpy arrays;
+- :class:`HistogramModel` — the histogram measurement model (paper 000 Eqs. 1-2);
+- :class:`Belief` — the joint where-what posterior (paper 000 Eqs. 3-10);
+- :class:`Session` — the online perception session (location-steered or action-chosen);
+- :func:`run_sweep` — any sweep ``cargo xtask sweep`` runs.
+
+Every error is an :class:`AbpError` (a ``ValueError``) carrying the Rust error's message.
+"""
+
+from ._abp import (
+    AbpError,
+    Belief,
+    Dataset,
+    HistogramModel,
+    read_dataset,
+    run_sweep,
+)
+
+try:  # the online session arrives with the abp-loop crate
+    from ._abp import Session
+except ImportError:  # pragma: no cover
+    pass
+
+__all__ = [
+    "AbpError",
+    "Belief",
+    "Dataset",
+    "HistogramModel",
+    "Session",
+    "read_dataset",
+    "run_sweep",
+]

@@ -1,0 +1,78 @@
+"""Shared fixtures: small synthetic datasets written by the tests themselves."""
+
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import abp
+
+WORKSPACE = pathlib.Path(__file__).resolve().parents[3]
+
+N_X = 5  # location classes on the one axis
+IDS = ["small", "large"]
+SAMPLES = 8
+CHANNELS = 3
+
+
+def make_arrays(seed=0, per_class_train=6, per_class_test=3):
+    """Taps whose channel means depend on location and identity, so classes are separable."""
+    rng = np.random.default_rng(seed)
+
+    def split(per_class):
+        taps, labels = [], []
+        for x in range(N_X):
+            for i in range(len(IDS)):
+                for _ in range(per_class):
+                    mean = np.array([x * 1.0, i * 2.0, x + i], dtype=float)
+                    taps.append(mean + 0.6 * rng.standard_normal((SAMPLES, CHANNELS)))
+                    labels.append([x, i])
+        return np.asarray(taps, dtype=np.float64), np.asarray(labels, dtype=np.int64)
+
+    train_taps, train_labels = split(per_class_train)
+    test_taps, test_labels = split(per_class_test)
+    return train_taps, train_labels, test_taps, test_labels
+
+
+LOCATION = [("x", "mm", 0.0, 1.0, N_X)]
+
+
+def make_dataset(seed=0):
+    tr, trl, te, tel = make_arrays(seed)
+    return abp.Dataset.from_arrays(
+        tr, trl, te, tel, location=LOCATION, identity=IDS, name="synthetic"
+    )
+
+
+@pytest.fixture
+def dataset():
+    return make_dataset()
+
+
+@pytest.fixture
+def dataset_dir(tmp_path, dataset):
+    path = tmp_path / "synthetic"
+    dataset.write(path)
+    return path
+
+
+@pytest.fixture
+def model(dataset):
+    return abp.HistogramModel.fit(dataset, bins=10)
+
+
+def cargo_xtask(*args):
+    """Runs `cargo xtask ARGS` in the workspace; the release build is reused if present."""
+    env = dict(os.environ)
+    env.setdefault("CARGO_TERM_COLOR", "never")
+    out = subprocess.run(
+        ["cargo", "xtask", *map(str, args)],
+        cwd=WORKSPACE,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    assert out.returncode == 0, f"cargo xtask {args} failed:\n{out.stderr[-4000:]}"
+    return out.stdout
