@@ -22,6 +22,8 @@ pub(crate) enum Command {
     Dataset(DatasetArgs),
     /// Time the default sweep's Monte Carlo and the likelihood matrix (figures for the README).
     Bench(BenchArgs),
+    /// Serve online perception sessions over JSON lines (stdio or loopback TCP; docs/bridge.md).
+    Serve(crate::serve::ServeArgs),
 }
 
 /// Bin-range choice of the histogram model.

@@ -7,6 +7,7 @@ mod cli;
 mod dataset;
 mod likelihood;
 mod progress;
+mod serve;
 mod sweep;
 
 use clap::Parser;
@@ -23,6 +24,7 @@ fn main() -> anyhow::Result<()> {
         cli::Command::Likelihood(args) => likelihood::run(args),
         cli::Command::Dataset(args) => dataset::run(args),
         cli::Command::Bench(args) => sweep::bench(args),
+        cli::Command::Serve(args) => serve::run(args),
     }
 }
 

@@ -57,9 +57,7 @@ pub(crate) fn check_rank(shape: &[usize], rank: usize, argument: &str, layout: &
     } else {
         Err(PyAbpError::arg(
             argument,
-            format!(
-                "must be a {rank}-dimensional array {layout}, got shape {shape:?}"
-            ),
+            format!("must be a {rank}-dimensional array {layout}, got shape {shape:?}"),
         ))
     }
 }

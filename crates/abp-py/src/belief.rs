@@ -69,7 +69,9 @@ impl PyBelief {
     /// above `theta_id`, else `None`. Meaningful after at least one update.
     fn stop(&self, theta_id: f64) -> PyResult<Option<usize>> {
         if !theta_id.is_finite() {
-            return Err(PyAbpError::arg("theta_id", format!("must be finite, got {theta_id}")).into());
+            return Err(
+                PyAbpError::arg("theta_id", format!("must be finite, got {theta_id}")).into(),
+            );
         }
         Ok(stop_decision(&self.inner.identity_marginal(), theta_id))
     }

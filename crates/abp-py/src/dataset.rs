@@ -36,8 +36,11 @@ impl PyDataset {
         let slot = &self.cache[if split == Split::Train { 0 } else { 2 }];
         cached(py, slot, || {
             let set = self.inner.split(split);
-            let array = PyArray1::from_slice(py, set.values())
-                .reshape([set.len(), set.samples(), set.channels()])?;
+            let array = PyArray1::from_slice(py, set.values()).reshape([
+                set.len(),
+                set.samples(),
+                set.channels(),
+            ])?;
             Ok(array.into_any())
         })
     }
@@ -353,7 +356,10 @@ impl PyDataset {
         if n >= self.inner.space.len() {
             return Err(PyAbpError::arg(
                 "n",
-                format!("{n} is out of range for {} joint classes", self.inner.space.len()),
+                format!(
+                    "{n} is out of range for {} joint classes",
+                    self.inner.space.len()
+                ),
             )
             .into());
         }

@@ -65,13 +65,12 @@ pub(crate) fn run_sweep(
         git_revision: None,
         datasets_root: datasets_root.unwrap_or_else(|| PathBuf::from("datasets")),
     };
-    let out = py
-        .detach(|| -> Result<PathBuf> {
-            Ok(match &file {
-                SweepFile::Solid(c) => run_solid_sweep(c, &options, &Silent)?.out,
-                SweepFile::Rl(c) => run_rl_sweep(c, &options, &Silent)?.out,
-                SweepFile::Hand(c) => run_hand_sweep(c, &options, &Silent)?.out,
-            })
-        })?;
+    let out = py.detach(|| -> Result<PathBuf> {
+        Ok(match &file {
+            SweepFile::Solid(c) => run_solid_sweep(c, &options, &Silent)?.out,
+            SweepFile::Rl(c) => run_rl_sweep(c, &options, &Silent)?.out,
+            SweepFile::Hand(c) => run_hand_sweep(c, &options, &Silent)?.out,
+        })
+    })?;
     Ok(out)
 }

@@ -64,11 +64,11 @@ def model(dataset):
 
 
 def cargo_xtask(*args):
-    """Runs `cargo xtask ARGS` in the workspace; the release build is reused if present."""
+    """Runs `cargo xtask ARGS` (the dev build: CI has built it) in the workspace."""
     env = dict(os.environ)
     env.setdefault("CARGO_TERM_COLOR", "never")
     out = subprocess.run(
-        ["cargo", "xtask", *map(str, args)],
+        ["cargo", "run", "-q", "-p", "xtask", "--", *map(str, args)],
         cwd=WORKSPACE,
         env=env,
         capture_output=True,
