@@ -328,10 +328,8 @@ impl AnySession {
             AnySession::Tapper(s) => {
                 let mv = ClassMove::new(deltas)
                     .map_err(|e| BridgeError::field("move", e.to_string()))?;
-                s.moved(&mv).map_err(|e| match e {
-                    LoopError::Filter(f) => BridgeError::field("move", f.to_string()),
-                    other => BridgeError::Loop(other),
-                })
+                s.moved(&mv)
+                    .map_err(|e| BridgeError::field("move", e.to_string()))
             }
             AnySession::Action(_) => Err(BridgeError::field(
                 "move",

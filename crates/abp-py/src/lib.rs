@@ -10,6 +10,7 @@ mod belief;
 mod dataset;
 mod error;
 mod model;
+mod session;
 mod sweep;
 
 use pyo3::prelude::*;
@@ -23,6 +24,7 @@ fn _abp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<dataset::PyDataset>()?;
     m.add_class::<model::PyModel>()?;
     m.add_class::<belief::PyBelief>()?;
+    m.add_class::<session::PySession>()?;
     m.add_function(wrap_pyfunction!(dataset::read_dataset, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_sweep, m)?)?;
     Ok(())

@@ -17,7 +17,7 @@ SAMPLES = 8
 CHANNELS = 3
 
 
-def make_arrays(seed=0, per_class_train=6, per_class_test=3):
+def make_arrays(seed=0, per_class_train=6, per_class_test=3, noise=0.6):
     """Taps whose channel means depend on location and identity, so classes are separable."""
     rng = np.random.default_rng(seed)
 
@@ -27,7 +27,7 @@ def make_arrays(seed=0, per_class_train=6, per_class_test=3):
             for i in range(len(IDS)):
                 for _ in range(per_class):
                     mean = np.array([x * 1.0, i * 2.0, x + i], dtype=float)
-                    taps.append(mean + 0.6 * rng.standard_normal((SAMPLES, CHANNELS)))
+                    taps.append(mean + noise * rng.standard_normal((SAMPLES, CHANNELS)))
                     labels.append([x, i])
         return np.asarray(taps, dtype=np.float64), np.asarray(labels, dtype=np.int64)
 
@@ -39,8 +39,8 @@ def make_arrays(seed=0, per_class_train=6, per_class_test=3):
 LOCATION = [("x", "mm", 0.0, 1.0, N_X)]
 
 
-def make_dataset(seed=0):
-    tr, trl, te, tel = make_arrays(seed)
+def make_dataset(seed=0, noise=0.6):
+    tr, trl, te, tel = make_arrays(seed, noise=noise)
     return abp.Dataset.from_arrays(
         tr, trl, te, tel, location=LOCATION, identity=IDS, name="synthetic"
     )
@@ -56,6 +56,12 @@ def dataset_dir(tmp_path, dataset):
     path = tmp_path / "synthetic"
     dataset.write(path)
     return path
+
+
+@pytest.fixture
+def noisy():
+    """A dataset whose classes overlap, so sessions take several contacts."""
+    return make_dataset(seed=1, noise=3.0)
 
 
 @pytest.fixture
