@@ -55,12 +55,12 @@ impl PyBelief {
         self.inner.probs().to_vec().into_pyarray(py)
     }
 
-    /// `P(w_i | z_1:t)`, float64 `[n_id]` (paper 000 Eq. 5).
+    /// `P(w_i | z_1:t)`, float64 `[n_id]` (paper 000 Eq. 6).
     fn identity_marginal<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.inner.identity_marginal().into_pyarray(py)
     }
 
-    /// `P(x_l | z_1:t)`, float64 `[n_loc]` (paper 000 Eq. 6).
+    /// `P(x_l | z_1:t)`, float64 `[n_loc]` (paper 000 Eq. 5).
     fn location_marginal<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.inner.location_marginal().into_pyarray(py)
     }

@@ -16,14 +16,10 @@ from ._abp import (
     Belief,
     Dataset,
     HistogramModel,
+    Session,
     read_dataset,
     run_sweep,
 )
-
-try:  # the online session arrives with the abp-loop crate
-    from ._abp import Session
-except ImportError:  # pragma: no cover
-    pass
 
 __all__ = [
     "AbpError",

@@ -144,9 +144,9 @@ class Belief:
     def probs(self) -> npt.NDArray[np.float64]:
         """The joint probabilities ``[n_classes]`` (a copy)."""
     def identity_marginal(self) -> npt.NDArray[np.float64]:
-        """``P(w_i | z_1:t)``, ``[n_id]`` (Eq. 5)."""
+        """``P(w_i | z_1:t)``, ``[n_id]`` (Eq. 6)."""
     def location_marginal(self) -> npt.NDArray[np.float64]:
-        """``P(x_l | z_1:t)``, ``[n_loc]`` (Eq. 6)."""
+        """``P(x_l | z_1:t)``, ``[n_loc]`` (Eq. 5)."""
     def stop(self, theta_id: float) -> int | None:
         """The MAP identity if its marginal is strictly above ``theta_id`` (Eq. 7), else ``None``."""
     def map_identity(self) -> int: ...
@@ -158,6 +158,65 @@ class Belief:
     @property
     def n_id(self) -> int: ...
     def __len__(self) -> int: ...
+
+class Decision(TypedDict):
+    threshold: float
+    contacts: int
+    identity: int
+    location: int | None
+    capped: bool
+
+class Session:
+    """An online perception session (``abp-loop``), location-steered or action-chosen.
+
+    Location-steered (``passive``, ``fixation``, ``fixation_noise``; paper 000): execute each
+    step's ``next_move`` and report what was executed (``moved`` or ``observe(tap, moved=...)``)
+    before the next contact. Action-chosen (``random``, ``intrinsic``; paper 002; needs a
+    ``Dataset`` with one location axis, the action): take each contact at ``next_action``.
+    """
+
+    def __init__(
+        self,
+        model: HistogramModel | Dataset,
+        policy: Literal["passive", "fixation", "fixation_noise", "random", "intrinsic"] = "fixation",
+        theta_id: float | Sequence[float] | None = None,
+        *,
+        theta_loc: float = 0.0,
+        fixation: Sequence[float] | None = None,
+        sigma: float | Sequence[float] | None = None,
+        initial: Sequence[int] | None = None,
+        max_contacts: int = 100,
+        min_contacts: int = 1,
+        seed: int = 0,
+        bins: int = 100,
+        epsilon: float = 1e-10,
+        range: Literal["per-channel", "global"] = "per-channel",
+        model_kind: Literal["per-orientation", "per-object"] = "per-orientation",
+    ) -> None: ...
+    def observe(self, tap: _Floats, moved: Sequence[int] | None = None) -> dict[str, Any]:
+        """Takes one contact ``[samples, channels]``.
+
+        Returns ``contacts``, ``identity_marginal``, ``map_identity``, ``max_identity``,
+        ``decisions`` (list of :class:`Decision` made at this contact), ``decision`` (the
+        last of them or ``None``), ``done``, and ``location_marginal``, ``map_location``,
+        ``next_move`` (location-steered) or ``action``, ``next_action`` (action-chosen).
+        """
+    def observe_log_likelihood(self, row: _Floats, moved: Sequence[int] | None = None) -> dict[str, Any]:
+        """Takes a contact the caller scored (``log P(z | class)``)."""
+    def moved(self, move: Sequence[int]) -> None:
+        """Reports the executed move (class deltas per axis); the belief shifts by it."""
+    def reset(self) -> None:
+        """A new trial: uniform belief, policy and random stream restarted."""
+    @property
+    def kind(self) -> Literal["tapper", "action"]: ...
+    @property
+    def contacts(self) -> int: ...
+    @property
+    def next_action(self) -> int | None: ...
+    @property
+    def pending_move(self) -> list[int] | None: ...
+    @property
+    def contact_shape(self) -> tuple[int, int]: ...
 
 def run_sweep(
     config: str = "solid",
