@@ -77,11 +77,15 @@ def main():
     n = 2000
     for k in range(20):
         session.observe(taps[k])
-    per = timed(lambda: [session.observe(taps[k]) for k in range(n)], args.repeats)
+    def observe(sess, f, x):
+        if f(x)["done"]:  # a decided session starts a new trial
+            sess.reset()
+
+    per = timed(lambda: [observe(session, session.observe, taps[k]) for k in range(n)], args.repeats)
     print("2. Session.observe (tap, 1,000 classes), per call:", fmt([x / n for x in per], 1e6, "us"))
     rows = model.log_likelihood_matrix(taps[:n])
     s2 = abp.Session(model, policy="passive", theta_id=0.999999, max_contacts=1_000_000)
-    per = timed(lambda: [s2.observe_log_likelihood(rows[k]) for k in range(n)], args.repeats)
+    per = timed(lambda: [observe(s2, s2.observe_log_likelihood, rows[k]) for k in range(n)], args.repeats)
     print("   Session.observe_log_likelihood, per call:     ", fmt([x / n for x in per], 1e6, "us"))
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -100,7 +104,12 @@ def main():
             def send(line):
                 f.write(line)
                 f.flush()
-                return f.readline()
+                reply = f.readline()
+                if b'"done":true' in reply:  # a decided session starts a new trial
+                    f.write(b'{"op":"reset","session":"s"}\n')
+                    f.flush()
+                    f.readline()
+                return reply
 
             send(b'{"op":"hello","version":1}\n')
             send(b'{"op":"configure","session":"s","policy":"passive","theta_id":0.999999,"max_contacts":1000000}\n')
