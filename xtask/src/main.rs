@@ -9,6 +9,7 @@ mod dataset;
 mod likelihood;
 mod progress;
 mod repeats;
+mod serve;
 mod sweep;
 
 use clap::Parser;
@@ -32,6 +33,7 @@ fn main() -> anyhow::Result<()> {
         cli::Command::Likelihood(args) => likelihood::run(args),
         cli::Command::Dataset(args) => dataset::run(args),
         cli::Command::Bench(args) => bench::run(args),
+        cli::Command::Serve(args) => serve::run(args),
     }
 }
 
