@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 mod action;
+mod action_extra;
 mod error;
 mod exploration;
 mod fixation;
@@ -15,6 +16,7 @@ mod predictor;
 mod random_exploration;
 
 pub use action::ActionPolicy;
+pub use action_extra::{InfoGainSpread, IntrinsicProgress};
 pub use error::{PolicyError, Result};
 pub use exploration::{ExplorationParams, InitialExploration};
 pub use fixation::{FixationParams, FixationPoint, ValidFixation};
