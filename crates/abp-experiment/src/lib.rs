@@ -2,6 +2,7 @@
 
 pub mod config;
 pub mod dataset_report;
+pub mod explore;
 mod environment;
 mod error;
 pub mod figures;
