@@ -52,7 +52,7 @@ pub(crate) struct ModelArgs {
 pub(crate) struct SweepArgs {
     #[command(subcommand)]
     pub(crate) sub: Option<SweepSub>,
-    /// RON config file, or `rl` / `hand` for the shipped configs; none = the SOLID default.
+    /// RON config file, or `rl` / `hand` / `palpation` for the shipped configs; none = the SOLID default.
     pub(crate) config: Option<String>,
     /// Dataset folder in the standard format (overrides the config).
     #[arg(long)]
@@ -158,6 +158,20 @@ pub(crate) enum DatasetCommand {
         summary: String,
         #[command(flatten)]
         model: crate::cli::ModelArgs,
+    },
+    /// Build a dataset folder from per-recording .npy/.csv files named by a pattern (docs/dataset-format.md).
+    Import {
+        /// Folder of recordings, one [samples, channels] array per file.
+        dir: PathBuf,
+        /// Import spec (RON `Import(...)`: pattern, axes, units, identity labels, split rule).
+        #[arg(long)]
+        spec: PathBuf,
+        /// Output dataset folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Replace an existing output folder.
+        #[arg(long)]
+        force: bool,
     },
 }
 

@@ -14,6 +14,24 @@ use crate::workspace_root;
 
 pub(crate) fn run(args: DatasetArgs) -> anyhow::Result<()> {
     match args.command {
+        DatasetCommand::Import {
+            dir,
+            spec,
+            out,
+            force,
+        } => {
+            let parsed = abp_experiment::import::ImportSpec::read(&spec)?;
+            let s = abp_experiment::import::import_dataset(&dir, &parsed, &spec, &out, force)?;
+            println!(
+                "imported {} training and {} test recordings ({} samples x {} channels) into {}",
+                s.train,
+                s.test,
+                s.shape.0,
+                s.shape.1,
+                out.display()
+            );
+            Ok(())
+        }
         DatasetCommand::Info { dir } => {
             let report = abp_data::inspect(&dir);
             print!("{report}");

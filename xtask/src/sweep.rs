@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use abp_experiment::config::{DatasetSource, SolidSweepConfig, SweepFile};
+use abp_experiment::explore::{ExploreConfig, run_explore as run_explore_sweep};
 use abp_experiment::hand::{HandSweepConfig, run_hand_sweep};
 use abp_experiment::output::Shard;
 use abp_experiment::report::checks_text;
@@ -189,7 +190,65 @@ fn solid_config(
     Ok((config, name))
 }
 
+/// `cargo xtask sweep palpation` or an `Explore(...)` config file: the exploration
+/// experiment on recorded data (abp_experiment::explore).
+fn run_explore(args: &SweepArgs, mut config: ExploreConfig, name: &str) -> anyhow::Result<()> {
+    for (flag, set) in [
+        ("--theta-loc", args.theta_loc.is_some()),
+        ("--sigma", args.sigma.is_some()),
+        ("--info-gain", args.info_gain),
+        ("--shard", args.shard.is_some()),
+        ("--resume", args.resume),
+    ] {
+        if set {
+            bail!("{flag} does not apply to the exploration sweep");
+        }
+    }
+    if let Some(d) = &args.dataset {
+        config.dataset = DatasetSource::Dir(d.clone());
+    }
+    if let Some(t) = &args.theta_id {
+        config.theta.clone_from(t);
+    }
+    if let Some(n) = args.trials {
+        config.trials = n;
+    }
+    if let Some(s) = args.seed {
+        config.seed = s;
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| workspace_root().join("results").join(name));
+    let outcome = run_explore_sweep(&config, &workspace_root(), &out)?;
+    println!(
+        "Monte Carlo {:.2} s ({} policies; target <= 10 s for 3 policies x 4 thresholds x 5,000 trials)",
+        outcome.monte_carlo_s,
+        config.policies.len()
+    );
+    print!("{}", checks_text(&outcome.checks));
+    println!("report: {}", outcome.out.join("report.html").display());
+    Ok(())
+}
+
 pub(crate) fn run(args: SweepArgs) -> anyhow::Result<()> {
+    match args.config.as_deref() {
+        Some("palpation") => {
+            return run_explore(&args, ExploreConfig::palpation()?, "palpation");
+        }
+        Some(file) if file.ends_with(".ron") => {
+            let path = PathBuf::from(file);
+            let text = std::fs::read_to_string(&path)?;
+            if abp_experiment::explore::is_explore(&text) {
+                let name = path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "explore".into());
+                return run_explore(&args, ExploreConfig::from_ron(&text, &path)?, &name);
+            }
+        }
+        _ => {}
+    }
     if let Some(SweepSub::Merge { dirs, out }) = &args.sub {
         let outcome = merge_solid(dirs, out)?;
         println!(

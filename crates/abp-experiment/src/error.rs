@@ -88,6 +88,14 @@ pub enum ExperimentError {
         /// What was asked for.
         what: String,
     },
+    /// `dataset import`: a recording file or the import spec is unusable.
+    #[error("{}: {reason}", file.display())]
+    Import {
+        /// The file (recording, spec or output folder).
+        file: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
     /// Shards given to merge do not form one sweep.
     #[error("cannot merge: {reason}")]
     Merge {

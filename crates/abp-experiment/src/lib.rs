@@ -3,6 +3,7 @@
 pub mod config;
 pub mod dataset_report;
 pub mod explore;
+pub mod import;
 mod environment;
 mod error;
 pub mod figures;
