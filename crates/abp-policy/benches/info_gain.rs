@@ -95,8 +95,52 @@ fn tapper() -> (ClassSpace, ContactPredictor, Belief) {
     (space, predictor, belief)
 }
 
+/// The palpation size of issue 12: 64 actions x 3 classes, K = 5 held-out rows
+/// (two-fold cross-validation of 10 training contacts per class).
+fn palpation() -> (ClassSpace, ContactPredictor, Belief) {
+    let space = ClassSpace::identity_only(Identity::labelled("nodule", ["10mil", "5mil", "na"]).unwrap()).unwrap();
+    let (n_act, n, k) = (64, 3, 5);
+    let mut rows = Vec::with_capacity(n_act * n * k * n);
+    for a in 0..n_act {
+        let sharp = 0.2 + 4.0 * hash01(1000 + a);
+        for c in 0..n {
+            for r in 0..k {
+                for m in 0..n {
+                    let d = if m == c { 0.0 } else { 1.0 };
+                    rows.push(-sharp * d - 0.8 * hash01((((a * n + c) * k + r) * n) + m));
+                }
+            }
+        }
+    }
+    let predictor = ContactPredictor::from_log_rows(n_act, n, k, &rows).unwrap();
+    let mut belief = Belief::uniform(&space);
+    belief.update_log(&[-1.0, -0.4, -2.0]).unwrap();
+    (space, predictor, belief)
+}
+
 fn benches(c: &mut Criterion) {
     let mut rng = stream_rng(0, &[]);
+
+    let (space, predictor, belief) = palpation();
+    let mut greedy =
+        InfoGainActions::new(&space, predictor.clone(), &InfoGainActionParams::default()).unwrap();
+    let initial = abp_policy::ExplorationParams::new([]).check(64).unwrap();
+    let mut spread = abp_policy::InfoGainSpread::new(
+        InfoGainActions::new(&space, predictor, &InfoGainActionParams::default()).unwrap(),
+        initial,
+    )
+    .unwrap();
+    let mut g = c.benchmark_group("info_gain_palpation_64x3_k5");
+    g.bench_function("greedy_choose", |b| {
+        b.iter(|| black_box(greedy.choose(black_box(&belief), &mut rng).unwrap()))
+    });
+    g.bench_function("spread_choose", |b| {
+        b.iter(|| {
+            spread.reset();
+            black_box(spread.choose(black_box(&belief), &mut rng).unwrap())
+        })
+    });
+    g.finish();
 
     let (space, predictor, belief) = hand();
     let mut hand_policy =
