@@ -168,6 +168,7 @@ impl ExploreConfig {
     /// Parses an `Explore(...)` RON text; `file` names it in errors.
     pub fn from_ron(text: &str, file: &std::path::Path) -> Result<Self> {
         let parsed: ExploreFile = ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES)
             .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
             .from_str(text)
             .map_err(|e| ExperimentError::ConfigParse {

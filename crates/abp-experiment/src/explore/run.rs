@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use abp_core::{ClassSpace, SeedStream, derive_seed, stream_rng};
+use abp_core::{ClassSpace, SeedStream, stream_rng};
 use abp_data::{Dataset, Split};
 use abp_filter::Belief;
 use abp_loop::{

@@ -86,6 +86,7 @@ impl ImportSpec {
     /// Parses a spec; `file` names it in errors.
     pub fn from_ron(text: &str, file: &Path) -> Result<Self> {
         let SpecFile::Import(s) = ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES)
             .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
             .from_str(text)
             .map_err(|e| import_err(file, format!("cannot parse the import spec: {e}")))?;
