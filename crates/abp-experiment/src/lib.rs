@@ -2,13 +2,13 @@
 
 pub mod config;
 pub mod dataset_report;
-pub mod explore;
-pub mod import;
 mod environment;
 mod error;
+pub mod explore;
 pub mod figures;
 pub mod hand;
 mod held_out;
+pub mod import;
 mod likelihood_table;
 pub mod montecarlo;
 mod observer;

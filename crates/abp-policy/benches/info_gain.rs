@@ -98,7 +98,9 @@ fn tapper() -> (ClassSpace, ContactPredictor, Belief) {
 /// The palpation size of issue 12: 64 actions x 3 classes, K = 5 held-out rows
 /// (two-fold cross-validation of 10 training contacts per class).
 fn palpation() -> (ClassSpace, ContactPredictor, Belief) {
-    let space = ClassSpace::identity_only(Identity::labelled("nodule", ["10mil", "5mil", "na"]).unwrap()).unwrap();
+    let space =
+        ClassSpace::identity_only(Identity::labelled("nodule", ["10mil", "5mil", "na"]).unwrap())
+            .unwrap();
     let (n_act, n, k) = (64, 3, 5);
     let mut rows = Vec::with_capacity(n_act * n * k * n);
     for a in 0..n_act {

@@ -214,9 +214,8 @@ mod tests {
             0.0, 0.0, 0.0, 0.0, // action 2
         ];
         let p = ContactPredictor::from_log_rows(3, 2, 1, &rows).unwrap();
-        let inner =
-            InfoGainActions::new(&s, p, &InfoGainActionParams::new([], Default::default()))
-                .unwrap();
+        let inner = InfoGainActions::new(&s, p, &InfoGainActionParams::new([], Default::default()))
+            .unwrap();
         let init = ExplorationParams::new([]).check(3).unwrap();
         let mut pol = InfoGainSpread::new(inner, init).unwrap();
         let b = Belief::uniform(&s);
@@ -228,7 +227,11 @@ mod tests {
             seen.push(a);
         }
         assert_eq!(seen, vec![0, 1, 2]);
-        assert_eq!(pol.choose(&b, &mut rng).unwrap(), 0, "memory clears after all");
+        assert_eq!(
+            pol.choose(&b, &mut rng).unwrap(),
+            0,
+            "memory clears after all"
+        );
     }
 
     #[test]
@@ -249,7 +252,11 @@ mod tests {
         assert!((pol.interest(0).unwrap() - 0.25).abs() < 1e-12);
         assert!((pol.interest(1).unwrap() - 2.0).abs() < 1e-12);
         assert_eq!(pol.interest(2), Some(1.0));
-        assert_eq!(pol.choose(&b, &mut rng).unwrap(), 0, "back to the helpful state");
+        assert_eq!(
+            pol.choose(&b, &mut rng).unwrap(),
+            0,
+            "back to the helpful state"
+        );
         assert!(IntrinsicProgress::new(ExplorationParams::new([]).check(3).unwrap(), 1.5).is_err());
     }
 }

@@ -29,9 +29,7 @@
 
 mod run;
 
-pub use run::{
-    ExploreOutcome, ExploreRow, PerAction, calibration, run_explore, run_explore_in,
-};
+pub use run::{ExploreOutcome, ExploreRow, PerAction, calibration, run_explore, run_explore_in};
 
 use abp_model::HistogramParams;
 use serde::{Deserialize, Serialize};

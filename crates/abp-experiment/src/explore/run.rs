@@ -10,8 +10,8 @@ use abp_core::{ClassSpace, SeedStream, stream_rng};
 use abp_data::{Dataset, Split};
 use abp_filter::Belief;
 use abp_loop::{
-    ActionDecision, ActionEnvironment, ActionModel, ActionModelKind, ActionScratch,
-    EpisodeLimits, Evidence, LoopError, run_action_episode,
+    ActionDecision, ActionEnvironment, ActionModel, ActionModelKind, ActionScratch, EpisodeLimits,
+    Evidence, LoopError, run_action_episode,
 };
 use abp_policy::{
     ActionPolicy, ContactPredictor, ExplorationParams, InfoGainActionParams, InfoGainActions,
@@ -562,7 +562,10 @@ fn checks(rows: &[ExploreRow]) -> Vec<Check> {
             }
         }
         out.push(Check {
-            name: format!("{} at least as accurate as random at every threshold (within 2 SE)", p.name()),
+            name: format!(
+                "{} at least as accurate as random at every threshold (within 2 SE)",
+                p.name()
+            ),
             pass: worse.is_empty(),
             detail: if worse.is_empty() {
                 format!("{} thresholds", thetas.len())
@@ -643,7 +646,12 @@ fn results_csv(rows: &[ExploreRow]) -> Result<Vec<u8>> {
     })
 }
 
-fn draw(out: &OutputDir, s: &Setup, rows: &[ExploreRow], cal: &[Calibration]) -> Result<Vec<(String, String)>> {
+fn draw(
+    out: &OutputDir,
+    s: &Setup,
+    rows: &[ExploreRow],
+    cal: &[Calibration],
+) -> Result<Vec<(String, String)>> {
     let mut policies: Vec<ExplorePolicy> = Vec::new();
     for r in rows {
         if !policies.contains(&r.policy) {
@@ -685,9 +693,12 @@ fn draw(out: &OutputDir, s: &Setup, rows: &[ExploreRow], cal: &[Calibration]) ->
     ));
     draw_panels(
         &out.file("fig_error_vs_contacts.svg"),
-        &[panel("error at equal cost", "mean contacts", "error", &|r| {
-            (r.contacts.mean(), r.error.mean(), r.error.se())
-        })],
+        &[panel(
+            "error at equal cost",
+            "mean contacts",
+            "error",
+            &|r| (r.contacts.mean(), r.error.mean(), r.error.se()),
+        )],
         1,
         1,
         (620, 420),
@@ -711,7 +722,9 @@ fn draw(out: &OutputDir, s: &Setup, rows: &[ExploreRow], cal: &[Calibration]) ->
             x_label: axis,
             y_label: "accuracy".into(),
             series: vec![
-                acc("training split, held out", RGBColor(31, 119, 180), |a| a.train_cv),
+                acc("training split, held out", RGBColor(31, 119, 180), |a| {
+                    a.train_cv
+                }),
                 acc("test split", RGBColor(214, 39, 40), |a| a.test),
             ],
             legend: true,
@@ -771,7 +784,11 @@ fn draw(out: &OutputDir, s: &Setup, rows: &[ExploreRow], cal: &[Calibration]) ->
 }
 
 /// Runs the experiment with datasets under `datasets_root` and writes into `out`.
-pub fn run_explore_in(config: &ExploreConfig, datasets_root: &Path, out: &Path) -> Result<ExploreOutcome> {
+pub fn run_explore_in(
+    config: &ExploreConfig,
+    datasets_root: &Path,
+    out: &Path,
+) -> Result<ExploreOutcome> {
     let dir = dataset_dir(&config.dataset, datasets_root)?;
     let s = prepare(config, &dir)?;
     let start = Instant::now();
@@ -809,7 +826,10 @@ pub fn run_explore_in(config: &ExploreConfig, datasets_root: &Path, out: &Path) 
             s.axis_unit,
             s.n_id,
             config.trials,
-            s.initial.iter().map(|&a| s.per_action[a].value).collect::<Vec<_>>(),
+            s.initial
+                .iter()
+                .map(|&a| s.per_action[a].value)
+                .collect::<Vec<_>>(),
             s.axis_unit,
             s.max_contacts,
             if s.held_out {
@@ -855,9 +875,15 @@ pub fn run_explore_in(config: &ExploreConfig, datasets_root: &Path, out: &Path) 
     report.table(&header, &table);
     if !cal.is_empty() {
         report.heading("Calibration of information gain (test split)");
-        let header: Vec<String> = ["policy", "bin", "mean predicted (nats)", "mean realised (nats)", "contacts"]
-            .map(String::from)
-            .to_vec();
+        let header: Vec<String> = [
+            "policy",
+            "bin",
+            "mean predicted (nats)",
+            "mean realised (nats)",
+            "contacts",
+        ]
+        .map(String::from)
+        .to_vec();
         let mut table = Vec::new();
         for c in &cal {
             for (b, (p, r, n)) in c.bins.iter().enumerate() {
@@ -925,12 +951,20 @@ mod tests {
             assert!(r.contacts.mean() >= 1.0 && r.contacts.mean() <= 64.0);
         }
         // More evidence, fewer errors: random at 0.999 beats random at 0.5.
-        let e = |t| find(&o.rows, ExplorePolicy::Random, t).unwrap().error.mean();
+        let e = |t| {
+            find(&o.rows, ExplorePolicy::Random, t)
+                .unwrap()
+                .error
+                .mean()
+        };
         assert!(e(0.999) < e(0.5), "{} vs {}", e(0.999), e(0.5));
         assert_eq!(o.per_action.len(), 64);
         assert!(o.per_action.iter().all(|a| (0.0..=1.0).contains(&a.test)));
         let report = std::fs::read_to_string(tmp.join("report.html")).unwrap();
-        assert!(report.contains("axis `action` (index)"), "report names the axis");
+        assert!(
+            report.contains("axis `action` (index)"),
+            "report names the axis"
+        );
         let csv = std::fs::read_to_string(tmp.join("results.csv")).unwrap();
         assert!(csv.starts_with(
             "environment,policy,theta,trials,mean_contacts,se_contacts,mean_err,se_err,capped\n"
@@ -943,11 +977,41 @@ mod tests {
     fn bad_configs_name_the_field() {
         let base = ExploreConfig::palpation().unwrap();
         for (c, field) in [
-            (ExploreConfig { initial: vec![0.5], ..base.clone() }, "initial"),
-            (ExploreConfig { initial: vec![3.0, 3.0], ..base.clone() }, "initial"),
-            (ExploreConfig { theta: vec![1.5], ..base.clone() }, "theta"),
-            (ExploreConfig { trials: 0, ..base.clone() }, "trials"),
-            (ExploreConfig { max_contacts: Some(0), ..base.clone() }, "max_contacts"),
+            (
+                ExploreConfig {
+                    initial: vec![0.5],
+                    ..base.clone()
+                },
+                "initial",
+            ),
+            (
+                ExploreConfig {
+                    initial: vec![3.0, 3.0],
+                    ..base.clone()
+                },
+                "initial",
+            ),
+            (
+                ExploreConfig {
+                    theta: vec![1.5],
+                    ..base.clone()
+                },
+                "theta",
+            ),
+            (
+                ExploreConfig {
+                    trials: 0,
+                    ..base.clone()
+                },
+                "trials",
+            ),
+            (
+                ExploreConfig {
+                    max_contacts: Some(0),
+                    ..base.clone()
+                },
+                "max_contacts",
+            ),
         ] {
             let e = run_explore_in(&c, &root(), Path::new("/nonexistent-abp-out")).unwrap_err();
             assert!(
@@ -955,7 +1019,8 @@ mod tests {
                 "{field}: {e}"
             );
         }
-        let c = ExploreConfig::from_ron("Explore(initial_deg: [1.0, 2.0])", Path::new("x.ron")).unwrap();
+        let c = ExploreConfig::from_ron("Explore(initial_deg: [1.0, 2.0])", Path::new("x.ron"))
+            .unwrap();
         assert_eq!(c.initial, vec![1.0, 2.0], "initial_deg is an alias");
         assert!(ExploreConfig::from_ron("Explore(orientation: 1)", Path::new("x.ron")).is_err());
     }

@@ -119,9 +119,9 @@ fn parse_pattern(pattern: &str, spec_file: &Path) -> Result<Vec<Piece>> {
     let mut rest = pattern;
     while !rest.is_empty() {
         if let Some(body) = rest.strip_prefix('{') {
-            let end = body
-                .find('}')
-                .ok_or_else(|| import_err(spec_file, format!("pattern {pattern:?}: `{{` without `}}`")))?;
+            let end = body.find('}').ok_or_else(|| {
+                import_err(spec_file, format!("pattern {pattern:?}: `{{` without `}}`"))
+            })?;
             if matches!(pieces.last(), Some(Piece::Field(_))) {
                 return Err(import_err(
                     spec_file,
@@ -172,7 +172,10 @@ fn read_csv(path: &Path) -> Result<(usize, usize, Vec<f64>)> {
         let mut n = 0;
         for cell in line.split(',') {
             let v: f64 = cell.trim().parse().map_err(|_| {
-                import_err(path, format!("line {}: {:?} is not a number", line_no + 1, cell.trim()))
+                import_err(
+                    path,
+                    format!("line {}: {:?} is not a number", line_no + 1, cell.trim()),
+                )
             })?;
             values.push(v);
             n += 1;
@@ -182,7 +185,10 @@ fn read_csv(path: &Path) -> Result<(usize, usize, Vec<f64>)> {
             Some(c) if c != n => {
                 return Err(import_err(
                     path,
-                    format!("line {} has {n} values, the first line has {c}", line_no + 1),
+                    format!(
+                        "line {} has {n} values, the first line has {c}",
+                        line_no + 1
+                    ),
                 ));
             }
             _ => {}
@@ -225,25 +231,46 @@ pub struct ImportSummary {
 /// index that is not declared, recordings of different shapes, NaN or infinite
 /// samples, a joint class with no training recording, an existing `out` without
 /// `force`, and a pattern without every field.
-pub fn import_dataset(input: &Path, spec: &ImportSpec, spec_file: &Path, out: &Path, force: bool) -> Result<ImportSummary> {
+pub fn import_dataset(
+    input: &Path,
+    spec: &ImportSpec,
+    spec_file: &Path,
+    out: &Path,
+    force: bool,
+) -> Result<ImportSummary> {
     if out.exists() && !force {
-        return Err(import_err(out, "the output folder exists; pass --force to replace it"));
+        return Err(import_err(
+            out,
+            "the output folder exists; pass --force to replace it",
+        ));
     }
     let pieces = parse_pattern(&spec.pattern, spec_file)?;
     let mut needed: Vec<String> = spec.location.iter().map(|a| a.name.clone()).collect();
     needed.push("identity".into());
     needed.push("trial".into());
     for field in &needed {
-        let count = pieces.iter().filter(|p| **p == Piece::Field(field.clone())).count();
+        let count = pieces
+            .iter()
+            .filter(|p| **p == Piece::Field(field.clone()))
+            .count();
         if count != 1 {
             return Err(import_err(
                 spec_file,
-                format!("pattern {:?} must name `{{{field}}}` exactly once (found {count})", spec.pattern),
+                format!(
+                    "pattern {:?} must name `{{{field}}}` exactly once (found {count})",
+                    spec.pattern
+                ),
             ));
         }
     }
-    if let Some(Piece::Field(f)) = pieces.iter().find(|p| matches!(p, Piece::Field(f) if !needed.contains(f))) {
-        return Err(import_err(spec_file, format!("pattern field `{{{f}}}` is not an axis, `identity` or `trial`")));
+    if let Some(Piece::Field(f)) = pieces
+        .iter()
+        .find(|p| matches!(p, Piece::Field(f) if !needed.contains(f)))
+    {
+        return Err(import_err(
+            spec_file,
+            format!("pattern field `{{{f}}}` is not an axis, `identity` or `trial`"),
+        ));
     }
     let probe = Manifest {
         name: spec.name.clone(),
@@ -260,7 +287,10 @@ pub fn import_dataset(input: &Path, spec: &ImportSpec, spec_file: &Path, out: &P
     if let SplitRule::Fraction { test, .. } = spec.split
         && !(test.is_finite() && (0.0..1.0).contains(&test))
     {
-        return Err(import_err(spec_file, format!("split fraction {test} is outside [0, 1)")));
+        return Err(import_err(
+            spec_file,
+            format!("split fraction {test} is outside [0, 1)"),
+        ));
     }
     let mut files: Vec<PathBuf> = std::fs::read_dir(input)
         .map_err(crate::error::io_err(input))?
@@ -269,37 +299,78 @@ pub fn import_dataset(input: &Path, spec: &ImportSpec, spec_file: &Path, out: &P
         .collect();
     files.sort();
     if files.is_empty() {
-        return Err(import_err(input, "no .npy or .csv recordings in this folder"));
+        return Err(import_err(
+            input,
+            "no .npy or .csv recordings in this folder",
+        ));
     }
     // (joint class, trial, file, values)
     let mut recs: Vec<(usize, u64, PathBuf, Vec<f64>)> = Vec::with_capacity(files.len());
     let mut shape: Option<(usize, usize, PathBuf)> = None;
     for path in files {
-        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        let fields = match_pattern(&pieces, &stem)
-            .ok_or_else(|| import_err(&path, format!("the name does not match the pattern {:?}", spec.pattern)))?;
-        let get = |name: &str| fields.iter().find(|(n, _)| n == name).map(|(_, v)| v.as_str()).unwrap_or("");
-        let id_label = get("identity");
-        let id = spec.identity.labels.iter().position(|l| l == id_label).ok_or_else(|| {
-            import_err(&path, format!("identity {id_label:?} is not declared (labels {:?})", spec.identity.labels))
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let fields = match_pattern(&pieces, &stem).ok_or_else(|| {
+            import_err(
+                &path,
+                format!("the name does not match the pattern {:?}", spec.pattern),
+            )
         })?;
+        let get = |name: &str| {
+            fields
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, v)| v.as_str())
+                .unwrap_or("")
+        };
+        let id_label = get("identity");
+        let id = spec
+            .identity
+            .labels
+            .iter()
+            .position(|l| l == id_label)
+            .ok_or_else(|| {
+                import_err(
+                    &path,
+                    format!(
+                        "identity {id_label:?} is not declared (labels {:?})",
+                        spec.identity.labels
+                    ),
+                )
+            })?;
         let mut coords = Vec::with_capacity(spec.location.len());
         for axis in &spec.location {
             let v = get(&axis.name);
-            let c = v.parse::<usize>().ok().filter(|&c| c < axis.classes).ok_or_else(|| {
-                import_err(
-                    &path,
-                    format!("{} {v:?} is not a declared class index (0 to {})", axis.name, axis.classes - 1),
-                )
-            })?;
+            let c = v
+                .parse::<usize>()
+                .ok()
+                .filter(|&c| c < axis.classes)
+                .ok_or_else(|| {
+                    import_err(
+                        &path,
+                        format!(
+                            "{} {v:?} is not a declared class index (0 to {})",
+                            axis.name,
+                            axis.classes - 1
+                        ),
+                    )
+                })?;
             coords.push(c);
         }
-        let trial: u64 = get("trial")
-            .parse()
-            .map_err(|_| import_err(&path, format!("trial {:?} is not a non-negative integer", get("trial"))))?;
+        let trial: u64 = get("trial").parse().map_err(|_| {
+            import_err(
+                &path,
+                format!("trial {:?} is not a non-negative integer", get("trial")),
+            )
+        })?;
         let (s, c, values) = read_recording(&path)?;
         if s == 0 || c == 0 {
-            return Err(import_err(&path, format!("the recording is empty ({s} samples x {c} channels)")));
+            return Err(import_err(
+                &path,
+                format!("the recording is empty ({s} samples x {c} channels)"),
+            ));
         }
         match &shape {
             None => shape = Some((s, c, path.clone())),
@@ -317,7 +388,12 @@ pub fn import_dataset(input: &Path, spec: &ImportSpec, spec_file: &Path, out: &P
         if let Some(k) = values.iter().position(|v| !v.is_finite()) {
             return Err(import_err(
                 &path,
-                format!("sample {}, channel {} is {} (every value must be finite)", k / c, k % c, values[k]),
+                format!(
+                    "sample {}, channel {} is {} (every value must be finite)",
+                    k / c,
+                    k % c,
+                    values[k]
+                ),
             ));
         }
         recs.push((space.joint_from_label(&coords, id)?.0, trial, path, values));
@@ -332,7 +408,8 @@ pub fn import_dataset(input: &Path, spec: &ImportSpec, spec_file: &Path, out: &P
         }
         SplitRule::Fraction { test, seed } => {
             for class in 0..space.len() {
-                let mut members: Vec<usize> = (0..recs.len()).filter(|&k| recs[k].0 == class).collect();
+                let mut members: Vec<usize> =
+                    (0..recs.len()).filter(|&k| recs[k].0 == class).collect();
                 members.sort_by_key(|&k| recs[k].1);
                 let mut rng = stream_rng(seed, &[SPLIT_KEY, class as u64]);
                 // Fisher-Yates shuffle on the class's own stream.
@@ -340,7 +417,8 @@ pub fn import_dataset(input: &Path, spec: &ImportSpec, spec_file: &Path, out: &P
                     let j = rng.random_range(0..=i);
                     members.swap(i, j);
                 }
-                let n_test = ((test * members.len() as f64).floor() as usize).min(members.len().saturating_sub(1));
+                let n_test = ((test * members.len() as f64).floor() as usize)
+                    .min(members.len().saturating_sub(1));
                 for &k in &members[..n_test] {
                     is_test[k] = true;
                 }
@@ -364,7 +442,10 @@ pub fn import_dataset(input: &Path, spec: &ImportSpec, spec_file: &Path, out: &P
     }
     if let Some(class) = has_train.iter().position(|&h| !h) {
         let count = has_train.iter().filter(|&&h| !h).count();
-        let (l, i) = (space.loc_of(JointClass(class)), space.id_of(JointClass(class)));
+        let (l, i) = (
+            space.loc_of(JointClass(class)),
+            space.id_of(JointClass(class)),
+        );
         let mut at = Vec::new();
         let mut rest = l;
         for axis in spec.location.iter().rev() {
@@ -382,10 +463,18 @@ pub fn import_dataset(input: &Path, spec: &ImportSpec, spec_file: &Path, out: &P
         ));
     }
     let (n_train, n_test) = (train.len(), test.len());
-    let manifest = Manifest { channels, samples, ..probe };
+    let manifest = Manifest {
+        channels,
+        samples,
+        ..probe
+    };
     let dataset = Dataset::new(manifest, train, test)?;
     dataset.write(out, TapDtype::F64)?;
-    Ok(ImportSummary { train: n_train, test: n_test, shape: (samples, channels) })
+    Ok(ImportSummary {
+        train: n_train,
+        test: n_test,
+        shape: (samples, channels),
+    })
 }
 
 #[cfg(test)]
@@ -421,7 +510,10 @@ mod tests {
                     if t == 0 {
                         abp_data::write_npy_f64(&stem.with_extension("npy"), &[3, 2], &v).unwrap();
                     } else {
-                        let text: String = v.chunks(2).map(|r| format!("{},{}\n", r[0], r[1])).collect();
+                        let text: String = v
+                            .chunks(2)
+                            .map(|r| format!("{},{}\n", r[0], r[1]))
+                            .collect();
                         std::fs::write(stem.with_extension("csv"), text).unwrap();
                     }
                 }
@@ -433,7 +525,13 @@ mod tests {
 
     fn run(tmp: &Tmp, spec: &str, force: bool) -> Result<ImportSummary> {
         let spec = ImportSpec::from_ron(spec, Path::new("spec.ron"))?;
-        import_dataset(&tmp.0.join("in"), &spec, Path::new("spec.ron"), &tmp.0.join("out"), force)
+        import_dataset(
+            &tmp.0.join("in"),
+            &spec,
+            Path::new("spec.ron"),
+            &tmp.0.join("out"),
+            force,
+        )
     }
 
     fn err(tmp: &Tmp, spec: &str) -> String {
@@ -444,7 +542,14 @@ mod tests {
     fn imports_a_folder_and_the_dataset_reads_back() {
         let tmp = recordings("ok");
         let s = run(&tmp, SPEC, false).unwrap();
-        assert_eq!(s, ImportSummary { train: 8, test: 4, shape: (3, 2) });
+        assert_eq!(
+            s,
+            ImportSummary {
+                train: 8,
+                test: 4,
+                shape: (3, 2)
+            }
+        );
         let d = Dataset::read(&tmp.0.join("out")).unwrap();
         assert_eq!(d.space.n_loc(), 2);
         assert_eq!(d.space.identity().labels, vec!["hard", "none"]);
@@ -467,27 +572,48 @@ mod tests {
         let input = tmp.0.join("in");
         std::fs::write(input.join("hard-0-9.csv"), "1,2\n3,4\n5,6\n").unwrap();
         let e = err(&tmp, SPEC);
-        assert!(e.contains("hard-0-9.csv") && e.contains("does not match"), "{e}");
+        assert!(
+            e.contains("hard-0-9.csv") && e.contains("does not match"),
+            "{e}"
+        );
         std::fs::remove_file(input.join("hard-0-9.csv")).unwrap();
         std::fs::write(input.join("soft_0_9.csv"), "1,2\n3,4\n5,6\n").unwrap();
         let e = err(&tmp, SPEC);
-        assert!(e.contains("soft_0_9.csv") && e.contains("not declared"), "{e}");
+        assert!(
+            e.contains("soft_0_9.csv") && e.contains("not declared"),
+            "{e}"
+        );
         std::fs::remove_file(input.join("soft_0_9.csv")).unwrap();
         std::fs::write(input.join("hard_5_9.csv"), "1,2\n3,4\n5,6\n").unwrap();
         let e = err(&tmp, SPEC);
-        assert!(e.contains("hard_5_9.csv") && e.contains("class index"), "{e}");
+        assert!(
+            e.contains("hard_5_9.csv") && e.contains("class index"),
+            "{e}"
+        );
         std::fs::remove_file(input.join("hard_5_9.csv")).unwrap();
         std::fs::write(input.join("hard_0_9.csv"), "1,2\n3,4\n").unwrap();
         let e = err(&tmp, SPEC);
-        assert!(e.contains("hard_0_9.csv") && e.contains("2 samples x 2 channels"), "{e}");
+        assert!(
+            e.contains("hard_0_9.csv") && e.contains("2 samples x 2 channels"),
+            "{e}"
+        );
         std::fs::write(input.join("hard_0_9.csv"), "1,2\n3,NaN\n5,6\n").unwrap();
         let e = err(&tmp, SPEC);
         assert!(e.contains("hard_0_9.csv") && e.contains("finite"), "{e}");
         std::fs::remove_file(input.join("hard_0_9.csv")).unwrap();
         let e = err(&tmp, &SPEC.replace("from: 2", "from: 0"));
-        assert!(e.contains("no training recording") && e.contains("action 0"), "{e}");
-        let e = err(&tmp, &SPEC.replace("{identity}_{action}_{trial}", "{identity}_{trial}"));
+        assert!(
+            e.contains("no training recording") && e.contains("action 0"),
+            "{e}"
+        );
+        let e = err(
+            &tmp,
+            &SPEC.replace("{identity}_{action}_{trial}", "{identity}_{trial}"),
+        );
         assert!(e.contains("spec.ron") && e.contains("{action}"), "{e}");
-        assert!(!tmp.0.join("out").exists(), "no failed import leaves an output folder");
+        assert!(
+            !tmp.0.join("out").exists(),
+            "no failed import leaves an output folder"
+        );
     }
 }
