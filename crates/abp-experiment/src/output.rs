@@ -766,6 +766,28 @@ pub fn claim_dataset_output(dir: &Path, force: bool) -> Result<OutputLock> {
     Ok(lock)
 }
 
+/// Claims `dir` for a run that neither resumes nor records a manifest (the
+/// exploration sweep): nothing or an empty folder is accepted; anything else is
+/// refused with what is there, unless `force` moves it aside. Returns the lock
+/// to hold while writing.
+pub fn claim_fresh_output(dir: &Path, force: bool) -> Result<OutputLock> {
+    let lock = OutputLock::acquire(dir)?;
+    match inspect_folder(dir)? {
+        FolderContent::Absent | FolderContent::Empty => {}
+        _ if force => {
+            move_aside(dir)?;
+        }
+        other => {
+            return Err(ExperimentError::OutputTaken {
+                dir: dir.to_path_buf(),
+                what: other.describe(),
+                hint: "choose another --out, or pass --force to move it aside".into(),
+            });
+        }
+    }
+    Ok(lock)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
