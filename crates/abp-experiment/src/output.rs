@@ -894,7 +894,7 @@ mod tests {
         assert_eq!(load_part::<u32>(&p, &a).unwrap(), 7);
         let text = fs::read_to_string(&p).unwrap();
         assert!(
-            text.contains(&format!("run: \"{}\"", a.fingerprint())),
+            text.contains(&format!("run:\"{}\"", a.fingerprint())),
             "{text}"
         );
         let b = manifest(2).identity().unwrap();
