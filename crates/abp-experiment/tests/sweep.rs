@@ -24,15 +24,7 @@ fn config(dataset: &Path) -> SolidSweepConfig {
 }
 
 fn options(out: &Path) -> SweepOptions {
-    SweepOptions {
-        out: out.to_path_buf(),
-        resume: false,
-        force: false,
-        shard: None,
-        threads: Some(2),
-        git_revision: None,
-        datasets_root: out.join("unused-datasets"),
-    }
+    crate::common::solid_options(out)
 }
 
 fn dataset(dir: &Path) {

@@ -8,6 +8,7 @@ use std::path::Path;
 
 use abp_core::{ContactSet, Identity, LocationAxis};
 use abp_data::{Dataset, Manifest, TapDtype};
+use abp_experiment::solid::SweepOptions;
 use rand::RngExt;
 
 /// A 1- or 2-axis dataset whose contacts depend smoothly on location and identity, with noise.
@@ -71,4 +72,18 @@ pub(crate) fn synthetic(
 /// Writes `dataset` into `dir` (float64 taps).
 pub(crate) fn write(dataset: &Dataset, dir: &Path) {
     dataset.write(dir, TapDtype::F64).unwrap();
+}
+
+/// Options of a fresh two-thread sweep into `out` (no resume, no shard, no
+/// built-in data sets).
+pub(crate) fn solid_options(out: &Path) -> SweepOptions {
+    SweepOptions {
+        out: out.to_path_buf(),
+        resume: false,
+        force: false,
+        shard: None,
+        threads: Some(2),
+        git_revision: None,
+        datasets_root: out.join("unused-datasets"),
+    }
 }
