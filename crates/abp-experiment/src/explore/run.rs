@@ -25,6 +25,7 @@ use rand_pcg::Pcg64Mcg;
 use super::{ExploreConfig, ExplorePolicy};
 use crate::config::DatasetSource;
 use crate::figures::{Panel, Series, draw_panels};
+use crate::hand::tables::{RESULTS_COLUMNS, csv_err};
 use crate::output::{OutputDir, write_atomic};
 use crate::report::{Check, Report};
 use crate::{ExperimentError, MeanSe, Result};
@@ -604,28 +605,10 @@ fn colour(p: ExplorePolicy) -> RGBColor {
     }
 }
 
-fn csv_err(file: &'static str) -> impl Fn(csv::Error) -> ExperimentError {
-    move |e| ExperimentError::CorruptResults {
-        path: file.into(),
-        reason: e.to_string(),
-    }
-}
-
 fn results_csv(rows: &[ExploreRow]) -> Result<Vec<u8>> {
     let err = csv_err("results.csv");
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "environment",
-        "policy",
-        "theta",
-        "trials",
-        "mean_contacts",
-        "se_contacts",
-        "mean_err",
-        "se_err",
-        "capped",
-    ])
-    .map_err(&err)?;
+    w.write_record(RESULTS_COLUMNS).map_err(&err)?;
     for r in rows {
         w.write_record([
             "simulated".to_string(),

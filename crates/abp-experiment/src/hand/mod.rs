@@ -56,7 +56,7 @@ mod policy;
 mod predictor;
 mod repeats;
 mod sweep;
-mod tables;
+pub(crate) mod tables;
 
 pub use abp_loop::{
     ActionDecision as HandDecision, ActionEnvironment as HandEnvironment, ActionModel as HandModel,

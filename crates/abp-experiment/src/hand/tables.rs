@@ -8,7 +8,23 @@ use super::montecarlo::HandBlock;
 use super::sweep::HandResults;
 use crate::{ExperimentError, Result};
 
-fn csv_err(file: &'static str) -> impl Fn(csv::Error) -> ExperimentError {
+/// The columns of an exploration `results.csv` (the hand sweep and the
+/// exploration sweep on any action data set write the same schema, so scripts
+/// written against one read the other).
+pub(crate) const RESULTS_COLUMNS: [&str; 9] = [
+    "environment",
+    "policy",
+    "theta",
+    "trials",
+    "mean_contacts",
+    "se_contacts",
+    "mean_err",
+    "se_err",
+    "capped",
+];
+
+/// Names the table a CSV write failed in.
+pub(crate) fn csv_err(file: &'static str) -> impl Fn(csv::Error) -> ExperimentError {
     move |e| ExperimentError::CorruptResults {
         path: file.into(),
         reason: e.to_string(),
@@ -23,18 +39,7 @@ fn blocks(results: &HandResults) -> impl Iterator<Item = &HandBlock> {
 pub(super) fn results_csv(results: &HandResults) -> Result<Vec<u8>> {
     let err = csv_err("results.csv");
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "environment",
-        "policy",
-        "theta",
-        "trials",
-        "mean_contacts",
-        "se_contacts",
-        "mean_err",
-        "se_err",
-        "capped",
-    ])
-    .map_err(&err)?;
+    w.write_record(RESULTS_COLUMNS).map_err(&err)?;
     for b in blocks(results) {
         for (t, s) in b.theta.iter().zip(&b.stats) {
             w.write_record([
