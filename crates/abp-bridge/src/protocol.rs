@@ -113,6 +113,13 @@ fn session_spec(msg: &Message<'_>) -> Result<SessionSpec> {
     if let Some(v) = msg.get("initial")? {
         spec.initial = v;
     }
+    spec.stride = get_list(msg, "stride")?;
+    if let Some(v) = msg.get("max_hypotheses")? {
+        spec.info.max_hypotheses = v;
+    }
+    if let Some(v) = msg.get("mass_fraction")? {
+        spec.info.mass_fraction = v;
+    }
     if let Some(v) = msg.get("max_contacts")? {
         spec.max_contacts = v;
     }
@@ -219,6 +226,9 @@ impl<'s> Connection<'s> {
                         "fixation",
                         "sigma",
                         "initial",
+                        "stride",
+                        "max_hypotheses",
+                        "mass_fraction",
                         "max_contacts",
                         "min_contacts",
                         "seed",
@@ -234,11 +244,7 @@ impl<'s> Connection<'s> {
                     ));
                 }
                 let spec = session_spec(msg)?;
-                let session = AnySession::new(
-                    &spec,
-                    self.served.tapper.as_ref(),
-                    self.served.action.as_ref(),
-                )?;
+                let session = AnySession::new(&spec, self.served)?;
                 begin(out, "configured", id, &name);
                 field(out, "kind", &session.kind());
                 field(out, "policy", &spec.policy.name());

@@ -13,10 +13,12 @@ use abp_loop::{
 use abp_model::HistogramModel;
 use abp_policy::{
     ActionPolicy, ExplorationParams, FixationNoiseParams, FixationParams, FixationPoint,
-    FixationWithNoise, IntrinsicMotivation, IntrinsicParams, Passive, Policy, RandomExploration,
+    FixationWithNoise, InfoGainActionParams, InfoGainActions, InfoGainMoveParams, InfoGainMoves,
+    InfoGainParams, IntrinsicMotivation, IntrinsicParams, MoveTargets, Passive, Policy,
+    RandomExploration,
 };
 
-use crate::{BridgeError, Result};
+use crate::{BridgeError, Result, Served};
 
 /// The control policy of a session.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -31,16 +33,25 @@ pub enum PolicyKind {
     Random,
     /// Action-chosen: intrinsic motivation ([P002 Eq. 8]).
     Intrinsic,
+    /// Location-steered: information gain over moves, the move whose predicted next
+    /// contact leaves the least identity entropy, each candidate's belief shifted by it
+    /// ([P000 Eq. 10]); predictor from held-out training rows.
+    InfoGain,
+    /// Action-chosen: information gain over actions (the action whose predicted next
+    /// contact leaves the least object entropy; [P002 Eq. 3] rows held out of training).
+    InfoGainActions,
 }
 
 impl PolicyKind {
     /// Every policy with its client-facing name.
-    pub const ALL: [(&'static str, PolicyKind); 5] = [
+    pub const ALL: [(&'static str, PolicyKind); 7] = [
         ("passive", PolicyKind::Passive),
         ("fixation", PolicyKind::Fixation),
         ("fixation_noise", PolicyKind::FixationNoise),
         ("random", PolicyKind::Random),
         ("intrinsic", PolicyKind::Intrinsic),
+        ("info_gain", PolicyKind::InfoGain),
+        ("info_gain_actions", PolicyKind::InfoGainActions),
     ];
 
     /// The policy called `name` (errors name the field `policy` and list the choices).
@@ -68,7 +79,10 @@ impl PolicyKind {
 
     /// Whether the policy chooses actions (an action-chosen session) rather than moves.
     pub fn is_action(self) -> bool {
-        matches!(self, PolicyKind::Random | PolicyKind::Intrinsic)
+        matches!(
+            self,
+            PolicyKind::Random | PolicyKind::Intrinsic | PolicyKind::InfoGainActions
+        )
     }
 }
 
@@ -76,12 +90,15 @@ impl PolicyKind {
 ///
 /// | Name | Default | Meaning | Range |
 /// |---|---|---|---|
-/// | `policy` | — | see [`PolicyKind`] | `passive`, `fixation`, `fixation_noise`, `random`, `intrinsic` |
+/// | `policy` | — | see [`PolicyKind`] | `passive`, `fixation`, `fixation_noise`, `random`, `intrinsic`, `info_gain`, `info_gain_actions` |
 /// | `theta_id` | — | identity thresholds ([P000 Eq. 7]); one session decides them all | ascending, each in (0, 1) |
-/// | `theta_loc` | `0` | location threshold of the fixation policies ([P000 Eq. 8]) | `[0, 1]` |
+/// | `theta_loc` | `0` | location threshold of the fixation and `info_gain` policies ([P000 Eq. 8]) | `[0, 1]` |
 /// | `fixation` | the grid centre | fixation point, physical units per axis ([P000 Eq. 9]) | inside the grid |
 /// | `sigma` | — (required by `fixation_noise`) | relocation noise, class units per axis (one value = every axis) | `>= 0` |
 /// | `initial` | `[]` | action policies: actions of the first contacts | distinct, `< n_actions` |
+/// | `stride` | `2` (the SOLID sweep's) | `info_gain`: candidate targets every `stride`-th class per axis (one value = every axis), plus staying | `>= 1` |
+/// | `max_hypotheses` | `16` | information gain: most hypothesis classes in the expectation | `>= 1` |
+/// | `mass_fraction` | `0.99` | information gain: belief mass after which no more hypotheses are added | `(0, 1]` |
 /// | `max_contacts` | `100` | contact cap | `>= 1` |
 /// | `min_contacts` | `1` | action sessions: the stop rule applies from this contact on | `1..=max_contacts` |
 /// | `seed` | `0` | the policy's random stream | any |
@@ -99,6 +116,10 @@ pub struct SessionSpec {
     pub sigma: Option<Vec<f64>>,
     /// Initial exploration of the action policies.
     pub initial: Vec<usize>,
+    /// `info_gain`: target stride per axis (`None` = 2 on every axis).
+    pub stride: Option<Vec<usize>>,
+    /// Information gain: objective and hypothesis pruning.
+    pub info: InfoGainParams,
     /// Contact cap.
     pub max_contacts: u32,
     /// First contact the stop rule applies at (action sessions).
@@ -117,6 +138,8 @@ impl SessionSpec {
             fixation: None,
             sigma: None,
             initial: Vec::new(),
+            stride: None,
+            info: InfoGainParams::default(),
             max_contacts: 100,
             min_contacts: 1,
             seed: 0,
@@ -162,7 +185,12 @@ fn policy_err(field: &'static str) -> impl FnOnce(abp_policy::PolicyError) -> Br
     move |source| BridgeError::Policy { field, source }
 }
 
-fn tapper_policy(spec: &SessionSpec, grid: &LocationGrid) -> Result<Box<dyn Policy>> {
+fn tapper_policy(
+    spec: &SessionSpec,
+    model: &HistogramModel,
+    served: &Served,
+) -> Result<Box<dyn Policy>> {
+    let grid = model.space().location();
     let target = || spec.fixation.clone().unwrap_or_else(|| grid_centre(grid));
     let field = if spec.fixation.is_some() {
         "fixation"
@@ -194,13 +222,51 @@ fn tapper_policy(spec: &SessionSpec, grid: &LocationGrid) -> Result<Box<dyn Poli
                 .map_err(policy_err("sigma"))?,
             )
         }
-        PolicyKind::Random | PolicyKind::Intrinsic => {
+        PolicyKind::InfoGain => {
+            let stride = match spec.stride.as_deref() {
+                None => vec![2; grid.n_axes()],
+                Some([s]) => vec![*s; grid.n_axes()],
+                Some(s) => s.to_vec(),
+            };
+            let params = InfoGainMoveParams {
+                targets: MoveTargets::Stride(stride),
+                theta_loc: spec.theta_loc,
+                info: spec.info.clone(),
+                ..InfoGainMoveParams::default()
+            };
+            let valid = params
+                .check(grid)
+                .map_err(|e| policy_err(param_field(&e, "stride"))(e))?;
+            Box::new(
+                InfoGainMoves::from_valid(model.space(), served.tapper_predictor(model)?, valid)
+                    .map_err(policy_err("policy"))?,
+            )
+        }
+        PolicyKind::Random | PolicyKind::Intrinsic | PolicyKind::InfoGainActions => {
             unreachable!("action policies are built by action_policy")
         }
     })
 }
 
-fn action_policy(spec: &SessionSpec, n_actions: usize) -> Result<Box<dyn ActionPolicy>> {
+/// The session option a policy parameter error is about (`default` unless it names one).
+fn param_field(e: &abp_policy::PolicyError, default: &'static str) -> &'static str {
+    use abp_policy::PolicyError::{InvalidCount, InvalidParameter};
+    match e {
+        InvalidCount { name, .. } | InvalidParameter { name, .. }
+            if ["max_hypotheses", "mass_fraction", "theta_loc"].contains(name) =>
+        {
+            name
+        }
+        _ => default,
+    }
+}
+
+fn action_policy(
+    spec: &SessionSpec,
+    model: &ActionModel,
+    served: &Served,
+) -> Result<Box<dyn ActionPolicy>> {
+    let n_actions = model.n_actions();
     Ok(match spec.policy {
         PolicyKind::Random => Box::new(
             RandomExploration::new(n_actions, &ExplorationParams::new(spec.initial.clone()))
@@ -215,6 +281,20 @@ fn action_policy(spec: &SessionSpec, n_actions: usize) -> Result<Box<dyn ActionP
                     &IntrinsicParams::new(spec.initial.clone(), theta),
                 )
                 .map_err(policy_err("initial"))?,
+            )
+        }
+        PolicyKind::InfoGainActions => {
+            let params = InfoGainActionParams::new(spec.initial.clone(), spec.info.clone());
+            let valid = params
+                .check(n_actions)
+                .map_err(|e| policy_err(param_field(&e, "initial"))(e))?;
+            Box::new(
+                InfoGainActions::from_valid(
+                    model.belief_space(),
+                    served.action_predictor(model)?,
+                    valid,
+                )
+                .map_err(policy_err("policy"))?,
             )
         }
         _ => unreachable!("location-steered policies are built by tapper_policy"),
@@ -250,17 +330,14 @@ impl AnyStep {
 }
 
 impl AnySession {
-    /// Builds the session `spec` asks for: a location-steered one over `tapper`, or an
-    /// action-chosen one over `action`. Errors name the option at fault, or say which
-    /// model the server lacks.
-    pub fn new(
-        spec: &SessionSpec,
-        tapper: Option<&Arc<HistogramModel>>,
-        action: Option<&Arc<ActionModel>>,
-    ) -> Result<Self> {
+    /// Builds the session `spec` asks for: a location-steered one over `served.tapper`,
+    /// or an action-chosen one over `served.action` (the information-gain policies with
+    /// the predictors of `served`'s training split). Errors name the option at fault, or
+    /// say which model the server lacks.
+    pub fn new(spec: &SessionSpec, served: &Served) -> Result<Self> {
         let params = spec.params()?;
         if spec.policy.is_action() {
-            let model = action.ok_or_else(|| {
+            let model = served.action.as_ref().ok_or_else(|| {
                 BridgeError::field(
                     "policy",
                     format!(
@@ -269,12 +346,12 @@ impl AnySession {
                     ),
                 )
             })?;
-            let policy = action_policy(spec, model.n_actions())?;
+            let policy = action_policy(spec, model, served)?;
             Ok(Self::Action(
                 ActionSession::new(Arc::clone(model), policy, params).map_err(rename_thresholds)?,
             ))
         } else {
-            let model = tapper.ok_or_else(|| {
+            let model = served.tapper.as_ref().ok_or_else(|| {
                 BridgeError::field(
                     "policy",
                     format!(
@@ -283,7 +360,7 @@ impl AnySession {
                     ),
                 )
             })?;
-            let policy = tapper_policy(spec, model.space().location())?;
+            let policy = tapper_policy(spec, model, served)?;
             Ok(Self::Tapper(
                 TapperSession::new(Arc::clone(model), policy, params).map_err(rename_thresholds)?,
             ))

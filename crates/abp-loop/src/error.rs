@@ -74,6 +74,12 @@ pub enum LoopError {
         /// Contacts used.
         contacts: u32,
     },
+    /// An information-gain predictor has no training contact of some class.
+    #[error("the information-gain predictor has no training contact of {what}")]
+    NoPredictorRows {
+        /// The class (or action and object) without contacts.
+        what: String,
+    },
     /// An environment's backend (simulator, replay, robot driver) failed.
     #[error("the environment failed: {0}")]
     Backend(#[source] Box<dyn std::error::Error + Send + Sync>),

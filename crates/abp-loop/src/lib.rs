@@ -6,6 +6,7 @@ mod episode;
 mod error;
 mod evidence;
 mod live;
+mod predictor;
 pub mod session;
 mod thresholds;
 
@@ -18,6 +19,7 @@ pub use episode::{
 pub use error::{LoopError, Result};
 pub use evidence::Evidence;
 pub use live::{LiveHandEnvironment, TapperEnvironment, class_centre, executed_move};
+pub use predictor::{TAPPER_PREDICTOR_ROWS, action_predictor, tapper_predictor, training_rows};
 pub use session::{
     ActionSession, ActionStep, SessionParams, TapperSession, TapperStep, ThresholdDecision,
 };

@@ -2,6 +2,7 @@
 
 mod binning;
 mod error;
+mod held_out;
 mod io;
 mod likelihood;
 mod matrix;
@@ -10,6 +11,7 @@ mod params;
 mod train;
 
 pub use error::{ModelError, Result};
+pub use held_out::held_out_rows;
 pub use matrix::LikelihoodMatrix;
 pub use model::HistogramModel;
 pub use params::{

@@ -2,7 +2,7 @@
 
 use std::sync::{Arc, Mutex, MutexGuard};
 
-use abp_bridge::{AnySession, AnyStep, BridgeError, PolicyKind, SessionSpec};
+use abp_bridge::{AnySession, AnyStep, BridgeError, PolicyKind, Served, SessionSpec};
 use abp_core::ContactRef;
 use abp_loop::{ActionModel, ActionModelKind, ThresholdDecision};
 use abp_model::{DEFAULT_BINS, DEFAULT_EPSILON, HistogramModel, HistogramParams};
@@ -40,8 +40,11 @@ fn strip_field(text: &str) -> String {
 /// Location-steered (policies `passive`, `fixation`, `fixation_noise`; paper 000): each
 /// `observe(tap)` returns the marginals, the decisions and `next_move`; execute the move
 /// and report what was executed with `moved(move)` (or `observe(tap, moved=...)`) before
-/// the next contact. Action-chosen (policies `random`, `intrinsic`; paper 002; needs a
-/// `Dataset` with one location axis, the action): take each contact at `next_action`.
+/// the next contact. Action-chosen (policies `random`, `intrinsic`, `info_gain_actions`;
+/// paper 002; needs a `Dataset` with one location axis, the action): take each contact at
+/// `next_action`. The information-gain policies (`info_gain`, `info_gain_actions`)
+/// predict contacts from held-out rows of the training split (of the `Dataset` given, or
+/// of `train` with a `HistogramModel`).
 #[pyclass(name = "Session", module = "abp", frozen)]
 pub struct PySession {
     inner: Mutex<AnySession>,
@@ -123,12 +126,15 @@ impl PySession {
     /// in [0, 1]; `fixation` physical units per axis (default the grid centre); `sigma`
     /// class units (`fixation_noise`); `initial` the first actions (action policies);
     /// `bins`/`epsilon`/`range`/`model_kind` train a `Dataset` (`model_kind`:
-    /// `"per-orientation"` or `"per-object"`, action sessions).
+    /// `"per-orientation"` or `"per-object"`, action sessions); `stride`, `max_hypotheses`,
+    /// `mass_fraction` tune information gain; `train` is the `Dataset` a `HistogramModel`
+    /// was fitted on (its training split feeds the `info_gain` predictor).
     #[new]
     #[pyo3(signature = (model, policy = "fixation", theta_id = None, *, theta_loc = 0.0,
         fixation = None, sigma = None, initial = None, max_contacts = 100, min_contacts = 1,
         seed = 0, bins = DEFAULT_BINS, epsilon = DEFAULT_EPSILON, range = "per-channel",
-        model_kind = "per-orientation"))]
+        model_kind = "per-orientation", stride = None, max_hypotheses = None,
+        mass_fraction = None, train = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -146,6 +152,10 @@ impl PySession {
         epsilon: f64,
         range: &str,
         model_kind: &str,
+        stride: Option<&Bound<'_, PyAny>>,
+        max_hypotheses: Option<usize>,
+        mass_fraction: Option<f64>,
+        train: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let kind = PolicyKind::parse(policy).map_err(PyAbpError::from)?;
         let theta_id = match theta_id {
@@ -170,47 +180,86 @@ impl PySession {
         spec.max_contacts = max_contacts;
         spec.min_contacts = min_contacts;
         spec.seed = seed;
+        spec.stride = match stride {
+            None => None,
+            Some(s) => Some(if let Ok(v) = s.extract::<usize>() {
+                vec![v]
+            } else {
+                s.extract::<Vec<usize>>().map_err(|_| {
+                    PyAbpError::arg("stride", "must be a class count or a list of them (>= 1)")
+                })?
+            }),
+        };
+        if let Some(v) = max_hypotheses {
+            spec.info.max_hypotheses = v;
+        }
+        if let Some(v) = mass_fraction {
+            spec.info.mass_fraction = v;
+        }
         let params = HistogramParams {
             bins,
             epsilon,
             range: bin_range(range)?,
         };
-        let (tapper, action): (Option<Arc<HistogramModel>>, Option<Arc<ActionModel>>) =
-            if let Ok(m) = model.cast::<PyModel>() {
-                (Some(Arc::clone(&m.get().inner)), None)
-            } else if let Ok(d) = model.cast::<PyDataset>() {
-                let data = Arc::clone(&d.get().inner);
-                let kind_model = match model_kind {
-                    "per-orientation" | "per_orientation" => ActionModelKind::PerOrientation,
-                    "per-object" | "per_object" => ActionModelKind::PerObject,
-                    other => {
-                        return Err(PyAbpError::arg(
-                            "model_kind",
-                            format!("must be \"per-orientation\" or \"per-object\", got {other:?}"),
-                        )
-                        .into());
-                    }
-                };
-                py.detach(|| -> Result<_, PyAbpError> {
-                    if kind.is_action() {
-                        let m = ActionModel::train(&data.space, &data.train, &params, kind_model)
-                            .map_err(|e| PyAbpError::arg("model", e.to_string()))?;
-                        Ok((None, Some(Arc::new(m))))
-                    } else {
-                        let valid = params.check()?;
-                        let m = HistogramModel::train(&data.space, &data.train, &valid)?;
-                        Ok((Some(Arc::new(m)), None))
-                    }
-                })?
-            } else {
+        let train_split = match train {
+            None => None,
+            Some(t) => Some(Arc::new(
+                t.cast::<PyDataset>()
+                    .map_err(|_| PyAbpError::arg("train", "must be an abp.Dataset"))?
+                    .get()
+                    .inner
+                    .train
+                    .clone(),
+            )),
+        };
+        let (tapper, action, train_split): (
+            Option<Arc<HistogramModel>>,
+            Option<Arc<ActionModel>>,
+            Option<Arc<abp_core::ContactSet>>,
+        ) = if let Ok(m) = model.cast::<PyModel>() {
+            (Some(Arc::clone(&m.get().inner)), None, train_split)
+        } else if let Ok(d) = model.cast::<PyDataset>() {
+            if train_split.is_some() {
                 return Err(PyAbpError::arg(
-                    "model",
-                    "must be an abp.HistogramModel or an abp.Dataset",
+                    "train",
+                    "only with a HistogramModel: a Dataset's own training split is used",
                 )
                 .into());
+            }
+            let data = Arc::clone(&d.get().inner);
+            let kind_model = match model_kind {
+                "per-orientation" | "per_orientation" => ActionModelKind::PerOrientation,
+                "per-object" | "per_object" => ActionModelKind::PerObject,
+                other => {
+                    return Err(PyAbpError::arg(
+                        "model_kind",
+                        format!("must be \"per-orientation\" or \"per-object\", got {other:?}"),
+                    )
+                    .into());
+                }
             };
-        let session =
-            AnySession::new(&spec, tapper.as_ref(), action.as_ref()).map_err(PyAbpError::from)?;
+            py.detach(|| -> Result<_, PyAbpError> {
+                if kind.is_action() {
+                    let m = ActionModel::train(&data.space, &data.train, &params, kind_model)
+                        .map_err(|e| PyAbpError::arg("model", e.to_string()))?;
+                    Ok((None, Some(Arc::new(m)), Some(Arc::new(data.train.clone()))))
+                } else {
+                    let valid = params.check()?;
+                    let m = HistogramModel::train(&data.space, &data.train, &valid)?;
+                    Ok((Some(Arc::new(m)), None, Some(Arc::new(data.train.clone()))))
+                }
+            })?
+        } else {
+            return Err(PyAbpError::arg(
+                "model",
+                "must be an abp.HistogramModel or an abp.Dataset",
+            )
+            .into());
+        };
+        let served = Served::new(tapper, action, train_split, "python");
+        let session = py
+            .detach(|| AnySession::new(&spec, &served))
+            .map_err(PyAbpError::from)?;
         Ok(Self {
             inner: Mutex::new(session),
         })
