@@ -1,5 +1,6 @@
 """Shared fixtures: small synthetic datasets written by the tests themselves."""
 
+import functools
 import os
 import pathlib
 import subprocess
@@ -69,14 +70,24 @@ def model(dataset):
     return abp.HistogramModel.fit(dataset, bins=10)
 
 
+@functools.cache
+def xtask_binary():
+    """The `cargo xtask` binary: `$ABP_XTASK` when set (`.ci/run` points it at the one
+    `cargo test --workspace` built; a `cargo build -p xtask` there would rebuild the whole
+    graph with other features), else the dev build, built here if needed."""
+    path = os.environ.get("ABP_XTASK")
+    if path:
+        assert os.access(path, os.X_OK), f"ABP_XTASK={path} is not an executable"
+        return path
+    subprocess.run(["cargo", "build", "-q", "-p", "xtask"], cwd=WORKSPACE, check=True)
+    return str(WORKSPACE / "target" / "debug" / "xtask")
+
+
 def cargo_xtask(*args):
-    """Runs `cargo xtask ARGS` (the dev build: CI has built it) in the workspace."""
-    env = dict(os.environ)
-    env.setdefault("CARGO_TERM_COLOR", "never")
+    """Runs `cargo xtask ARGS` (the binary of `xtask_binary`) in the workspace."""
     out = subprocess.run(
-        ["cargo", "run", "-q", "-p", "xtask", "--", *map(str, args)],
+        [xtask_binary(), *map(str, args)],
         cwd=WORKSPACE,
-        env=env,
         capture_output=True,
         text=True,
     )

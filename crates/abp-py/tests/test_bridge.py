@@ -10,15 +10,14 @@ import numpy as np
 import pytest
 
 import abp
-from conftest import WORKSPACE, cargo_xtask
+from conftest import xtask_binary
 from test_session import replay_tapper, taps_at
 
 
 @pytest.fixture(scope="module")
 def xtask():
-    """The dev build of xtask (CI's `cargo test` built it; built here otherwise)."""
-    subprocess.run(["cargo", "build", "-q", "-p", "xtask"], cwd=WORKSPACE, check=True)
-    return str(WORKSPACE / "target" / "debug" / "xtask")
+    """The xtask binary (conftest.xtask_binary)."""
+    return xtask_binary()
 
 
 class Stdio:
@@ -120,6 +119,46 @@ def test_stdio_session_equals_the_python_session(xtask, dataset_dir, noisy, tmp_
     assert server.send(op="close", session="s")["op"] == "closed"
     assert server.send(op="bye")["op"] == "bye"
     assert server.proc.wait(timeout=60) == 0
+
+
+def test_info_gain_over_the_bridge_equals_the_python_session(xtask, noisy, tmp_path):
+    noisy.write(tmp_path / "noisy")
+    server = Stdio(xtask, tmp_path / "noisy")
+    server.send(op="hello", version=1)
+    bridge = tapper_run_over(server, noisy, 3, policy="info_gain")
+    assert any(s["next_move"] for s in bridge[:-1])
+    session = abp.Session(noisy, policy="info_gain", theta_id=[0.6, 0.999], seed=3,
+                          max_contacts=15, bins=10)
+    same_steps(bridge, replay_tapper(session, noisy, start=0, identity=1))
+    r = server.send(op="configure", session="h", policy="info_gain_actions", theta_id=0.999,
+                    initial=[0], max_contacts=8)
+    assert r["kind"] == "action" and r["policy"] == "info_gain_actions"
+    session = abp.Session(noisy, policy="info_gain_actions", theta_id=0.999, initial=[0],
+                          max_contacts=8, bins=10)
+    action, k = r["next_action"], 0
+    while True:
+        tap = taps_at(noisy, action, 1)[k % 3]
+        b, p = server.send(op="contact", session="h", tap=tap.tolist()), session.observe(tap)
+        assert (b["action"], b["next_action"], b["done"]) == (p["action"], p["next_action"], p["done"])
+        np.testing.assert_array_equal(b["identity_marginal"], p["identity_marginal"])
+        if b["done"]:
+            break
+        action, k = b["next_action"], k + 1
+    server.close()
+
+
+def test_info_gain_needs_the_training_split(xtask, model, tmp_path):
+    model.save(tmp_path / "model.bin")
+    proc = subprocess.Popen(
+        [xtask, "serve", "--stdio", "--model", str(tmp_path / "model.bin")],
+        stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+    )
+    server = Stdio.__new__(Stdio)
+    server.proc = proc
+    server.send(op="hello", version=1)
+    r = server.send(op="configure", session="s", policy="info_gain", theta_id=0.9)
+    assert r["op"] == "error" and r["field"] == "policy" and "training split" in r["message"], r
+    server.close()
 
 
 def test_action_session_over_the_bridge(xtask, dataset_dir, dataset):

@@ -169,16 +169,25 @@ class Decision(TypedDict):
 class Session:
     """An online perception session (``abp-loop``), location-steered or action-chosen.
 
-    Location-steered (``passive``, ``fixation``, ``fixation_noise``; paper 000): execute each
-    step's ``next_move`` and report what was executed (``moved`` or ``observe(tap, moved=...)``)
-    before the next contact. Action-chosen (``random``, ``intrinsic``; paper 002; needs a
-    ``Dataset`` with one location axis, the action): take each contact at ``next_action``.
+    Location-steered (``passive``, ``fixation``, ``fixation_noise``, ``info_gain``; paper 000):
+    execute each step's ``next_move`` and report what was executed (``moved`` or
+    ``observe(tap, moved=...)``) before the next contact. Action-chosen (``random``,
+    ``intrinsic``, ``info_gain_actions``; paper 002; needs a ``Dataset`` with one location
+    axis, the action): take each contact at ``next_action``.
+
+    The information-gain policies predict the next contact from held-out rows of the
+    training split (two-fold cross-validation, as the sweeps do): give a ``Dataset``, or a
+    ``HistogramModel`` with ``train=`` the ``Dataset`` it was fitted on. ``stride`` (class
+    steps between candidate targets per axis, default 2), ``max_hypotheses`` (default 16)
+    and ``mass_fraction`` (default 0.99) tune them.
     """
 
     def __init__(
         self,
         model: HistogramModel | Dataset,
-        policy: Literal["passive", "fixation", "fixation_noise", "random", "intrinsic"] = "fixation",
+        policy: Literal[
+            "passive", "fixation", "fixation_noise", "info_gain", "random", "intrinsic", "info_gain_actions"
+        ] = "fixation",
         theta_id: float | Sequence[float] | None = None,
         *,
         theta_loc: float = 0.0,
@@ -192,6 +201,10 @@ class Session:
         epsilon: float = 1e-10,
         range: Literal["per-channel", "global"] = "per-channel",
         model_kind: Literal["per-orientation", "per-object"] = "per-orientation",
+        stride: int | Sequence[int] | None = None,
+        max_hypotheses: int | None = None,
+        mass_fraction: float | None = None,
+        train: Dataset | None = None,
     ) -> None: ...
     def observe(self, tap: _Floats, moved: Sequence[int] | None = None) -> dict[str, Any]:
         """Takes one contact ``[samples, channels]``.
