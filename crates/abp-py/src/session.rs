@@ -35,6 +35,13 @@ fn strip_field(text: &str) -> String {
     }
 }
 
+/// The location model, the action model and the training split a session is built over.
+type Models = (
+    Option<Arc<HistogramModel>>,
+    Option<Arc<ActionModel>>,
+    Option<Arc<abp_core::ContactSet>>,
+);
+
 /// An online perception session.
 ///
 /// Location-steered (policies `passive`, `fixation`, `fixation_noise`; paper 000): each
@@ -212,11 +219,7 @@ impl PySession {
                     .clone(),
             )),
         };
-        let (tapper, action, train_split): (
-            Option<Arc<HistogramModel>>,
-            Option<Arc<ActionModel>>,
-            Option<Arc<abp_core::ContactSet>>,
-        ) = if let Ok(m) = model.cast::<PyModel>() {
+        let (tapper, action, train_split): Models = if let Ok(m) = model.cast::<PyModel>() {
             (Some(Arc::clone(&m.get().inner)), None, train_split)
         } else if let Ok(d) = model.cast::<PyDataset>() {
             if train_split.is_some() {
