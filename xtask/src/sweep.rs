@@ -227,9 +227,14 @@ fn run_explore(args: &SweepArgs, mut config: ExploreConfig, name: &str) -> anyho
         .out
         .clone()
         .unwrap_or_else(|| workspace_root().join("results").join(name));
-    // The folder rule of the other sweeps, without resume: an empty or new folder,
-    // or --force to move what is there aside; the lock is held while writing.
-    let lock = abp_experiment::output::claim_fresh_output(&out, args.force)?;
+    // The folder rule of the other sweeps: a new or empty folder, or one holding
+    // this same run (its manifest.ron; rerun in place); anything else needs --force.
+    let lock = abp_experiment::explore::claim_explore_output(
+        &config,
+        &workspace_root().join("datasets"),
+        &out,
+        args.force,
+    )?;
     let outcome = run_explore_sweep(&config, &workspace_root(), &out)?;
     drop(lock);
     println!(

@@ -9,6 +9,7 @@ mod fixation_noise;
 mod info_gain;
 mod info_gain_actions;
 mod info_gain_moves;
+mod info_gain_robust;
 mod intrinsic;
 mod passive;
 mod policy;
@@ -24,6 +25,7 @@ pub use fixation_noise::{FixationNoiseParams, FixationWithNoise, ValidFixationNo
 pub use info_gain::{InfoGainParams, Objective, ValidInfoGain};
 pub use info_gain_actions::{InfoGainActionParams, InfoGainActions, ValidInfoGainActions};
 pub use info_gain_moves::{InfoGainMoveParams, InfoGainMoves, MoveTargets, ValidInfoGainMoves};
+pub use info_gain_robust::{InfoGainRobust, plausibly_best_count};
 pub use intrinsic::{IntrinsicMotivation, IntrinsicParams, Unvisited, ValidIntrinsic};
 pub use passive::Passive;
 pub use policy::Policy;

@@ -20,16 +20,27 @@
 //!   `IntrinsicProgress` (Eqs. 7-9 read as progress,
 //!   [`abp_policy::IntrinsicProgress`]), `InfoGain` (greedy expected entropy),
 //!   `InfoGainSpread` (the same expectation, no repeats in a trial,
-//!   [`abp_policy::InfoGainSpread`]) and `BestFixed` (the action of best
+//!   [`abp_policy::InfoGainSpread`]), `InfoGainRobust` (a uniform draw among
+//!   the `k` untaken actions of best expected gain, `k` set on the training
+//!   split by [`abp_policy::plausibly_best_count`];
+//!   [`abp_policy::InfoGainRobust`]) and `BestFixed` (the action of best
 //!   cross-validated single-contact accuracy on the training split, repeated:
 //!   a non-adaptive baseline).
 //!
 //! Nothing here depends on one dataset: the action axis's name and unit come
 //! from the manifest, the cap defaults to the number of actions.
 
+mod calibration;
+mod checks;
+mod figures;
 mod run;
+mod setup;
+mod trials;
 
-pub use run::{ExploreOutcome, ExploreRow, PerAction, calibration, run_explore, run_explore_in};
+pub use calibration::{Calibration, calibration};
+pub use run::{ExploreManifest, ExploreOutcome, claim_explore_output, run_explore, run_explore_in};
+pub use setup::PerAction;
+pub use trials::ExploreRow;
 
 use abp_model::HistogramParams;
 use serde::{Deserialize, Serialize};
@@ -55,6 +66,20 @@ pub enum ExplorePolicy {
     InfoGainSpread,
     /// The best single action on the training split, repeated.
     BestFixed,
+    /// A uniform draw among the `k` untaken actions of best expected gain
+    /// ([`abp_policy::InfoGainRobust`]; `k` from the training split).
+    InfoGainRobust,
+}
+
+/// Which recordings the experiment fits and which it replays.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ExploreSplit {
+    /// Fit on the training split, replay the test split (the default).
+    #[default]
+    Shipped,
+    /// A split check that never reads the test split: fit on the first half of
+    /// each class's training recordings (recorded order), replay the second half.
+    TrainHalves,
 }
 
 impl ExplorePolicy {
@@ -67,6 +92,7 @@ impl ExplorePolicy {
             Self::InfoGain => "info-gain",
             Self::InfoGainSpread => "info-gain-spread",
             Self::BestFixed => "best-fixed",
+            Self::InfoGainRobust => "info-gain-robust",
         }
     }
 
@@ -83,6 +109,7 @@ impl ExplorePolicy {
             Self::InfoGain => 4,
             Self::InfoGainSpread => 5,
             Self::BestFixed => 6,
+            Self::InfoGainRobust => 7,
         }
     }
 }
@@ -94,12 +121,14 @@ impl ExplorePolicy {
 /// | `dataset` | `Builtin("palpation-phantom-2")` | a dataset with one location axis (the action): a folder under `datasets/` or `Dir("path")` | |
 /// | `model` | `(epsilon: 1e-3)` | histograms [P002 Eqs. 2-3]; the hand experiment's design value, not tuned here | see `abp-model` |
 /// | `theta` | `[0, 0.05, ..., 0.95, 0.999]` | belief thresholds [P002 Eq. 6] | each in `[0, 1]` |
-/// | `policies` | all six | policies compared | non-empty, distinct, `Random` among them |
+/// | `policies` | all seven | policies compared | non-empty, distinct, `Random` among them |
 /// | `initial` | `[]` | initial exploration, in the action axis's unit (`initial_deg` is an alias) | distinct values of the axis |
 /// | `max_contacts` | `None` = number of actions | contact cap per trial | `>= 1` and `>=` the initial exploration |
 /// | `trials` | `5000` | trials per policy and threshold | `>= 1` |
 /// | `calibration_trials` | `1000` | information-gain trials whose predicted and realised entropy reductions are compared | `>= 0` |
 /// | `seed` | `1` | run seed | any `u64` |
+/// | `robust_candidates` | `None` = the rule [`abp_policy::plausibly_best_count`] on the training split | `InfoGainRobust`'s `k` | `>= 1` |
+/// | `split` | `Shipped` | `Shipped` (fit train, replay test) or `TrainHalves` (fit the first half of the training split, replay the second; a check that never reads the test split) | |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExploreConfig {
@@ -122,6 +151,10 @@ pub struct ExploreConfig {
     pub calibration_trials: usize,
     /// Run seed.
     pub seed: u64,
+    /// `InfoGainRobust`'s number of candidates (default: the training-split rule).
+    pub robust_candidates: Option<usize>,
+    /// Which recordings are fitted and which replayed.
+    pub split: ExploreSplit,
 }
 
 impl Default for ExploreConfig {
@@ -139,6 +172,7 @@ impl Default for ExploreConfig {
                 ExplorePolicy::IntrinsicProgress,
                 ExplorePolicy::InfoGain,
                 ExplorePolicy::InfoGainSpread,
+                ExplorePolicy::InfoGainRobust,
                 ExplorePolicy::BestFixed,
             ],
             initial: Vec::new(),
@@ -146,6 +180,8 @@ impl Default for ExploreConfig {
             trials: 5000,
             calibration_trials: 1000,
             seed: 1,
+            robust_candidates: None,
+            split: ExploreSplit::Shipped,
         }
     }
 }
