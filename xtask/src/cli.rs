@@ -180,9 +180,40 @@ pub(crate) enum DatasetCommand {
     Import {
         /// Folder of recordings, one [samples, channels] array per file.
         dir: PathBuf,
-        /// Import spec (RON `Import(...)`: pattern, axes, units, identity labels, split rule).
+        /// Import spec (RON `Import(...)`: pattern, axes, units, identity labels, split rule);
+        /// or give the same fields with the flags below instead.
         #[arg(long)]
-        spec: PathBuf,
+        spec: Option<PathBuf>,
+        /// Dataset name (without --spec).
+        #[arg(long)]
+        name: Option<String>,
+        /// File-name pattern without extension, e.g. `{identity}_{action}_{trial}` (without --spec).
+        #[arg(long)]
+        pattern: Option<String>,
+        /// Sampling rate of a recording, Hz (without --spec).
+        #[arg(long)]
+        rate: Option<f64>,
+        /// A location axis `name:unit:origin:step:classes`, once per axis in order (without --spec).
+        #[arg(long = "axis")]
+        axes: Vec<String>,
+        /// Identity classes `name=label,label,...` (without --spec).
+        #[arg(long)]
+        identity: Option<String>,
+        /// Split: trials >= N are test (without --spec).
+        #[arg(long)]
+        test_from: Option<u64>,
+        /// Split: per joint class this fraction of the recordings, drawn with --split-seed, is test (without --spec).
+        #[arg(long)]
+        test_fraction: Option<f64>,
+        /// Seed of the --test-fraction draw (default 0).
+        #[arg(long)]
+        split_seed: Option<u64>,
+        /// Sensor, copied into the manifest (without --spec).
+        #[arg(long)]
+        sensor: Option<String>,
+        /// Description, copied into the manifest (without --spec).
+        #[arg(long)]
+        description: Option<String>,
         /// Output dataset folder.
         #[arg(long)]
         out: PathBuf,

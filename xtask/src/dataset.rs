@@ -19,8 +19,37 @@ pub(crate) fn run(args: DatasetArgs) -> anyhow::Result<()> {
             spec,
             out,
             force,
+            name,
+            pattern,
+            rate,
+            axes,
+            identity,
+            test_from,
+            test_fraction,
+            split_seed,
+            sensor,
+            description,
         } => {
-            let parsed = abp_experiment::import::ImportSpec::read(&spec)?;
+            let flags = abp_experiment::import::ImportArgs {
+                name,
+                pattern,
+                rate_hz: rate,
+                axes,
+                identity,
+                test_from,
+                test_fraction,
+                split_seed,
+                sensor,
+                description,
+            };
+            let (parsed, spec) = match spec {
+                Some(file) if flags.any() => bail!(
+                    "give the import spec either as --spec {} or as flags (--name, --pattern, --axis, ...), not both",
+                    file.display()
+                ),
+                Some(file) => (abp_experiment::import::ImportSpec::read(&file)?, file),
+                None => (flags.spec()?, PathBuf::from("the command line")),
+            };
             let s = abp_experiment::import::import_dataset(&dir, &parsed, &spec, &out, force)?;
             println!(
                 "imported {} training and {} test recordings ({} samples x {} channels) into {}",

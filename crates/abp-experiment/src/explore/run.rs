@@ -308,6 +308,58 @@ mod tests {
     }
 
     #[test]
+    fn a_rerun_into_its_own_folder_is_accepted_and_another_run_is_refused() {
+        let config = ExploreConfig {
+            trials: 40,
+            calibration_trials: 10,
+            theta: vec![0.9],
+            policies: vec![ExplorePolicy::Random, ExplorePolicy::InfoGainRobust],
+            split: ExploreSplit::TrainHalves,
+            ..ExploreConfig::palpation().unwrap()
+        };
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        let run = |c: &ExploreConfig, force: bool| -> Result<Vec<u8>> {
+            let _lock = claim_explore_output(c, &root(), &out, force)?;
+            run_explore_in(c, &root(), &out)?;
+            Ok(std::fs::read(out.join("results.csv")).unwrap())
+        };
+        let first = run(&config, false).unwrap();
+        assert_eq!(
+            run(&config, false).unwrap(),
+            first,
+            "same run, same results"
+        );
+        let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+        assert!(report.contains("split check without the test split"));
+        assert!(report.contains("info-gain-robust"));
+        let other = ExploreConfig {
+            seed: 2,
+            ..config.clone()
+        };
+        let e = run(&other, false).unwrap_err();
+        assert!(
+            matches!(&e, ExperimentError::OutputTaken { what, .. } if what.contains("seed")),
+            "{e}"
+        );
+        run(&other, true).unwrap();
+        assert!(tmp.path().join("out.old-1").join("manifest.ron").exists());
+        // The robust explorer's k must be at least 1: a config of 0 is refused.
+        let zero = ExploreConfig {
+            robust_candidates: Some(0),
+            ..config
+        };
+        let e = run_explore_in(&zero, &root(), Path::new("/nonexistent-abp-out")).unwrap_err();
+        assert!(matches!(
+            e,
+            ExperimentError::InvalidConfig {
+                field: "robust_candidates",
+                ..
+            }
+        ));
+    }
+
+    #[test]
     fn bad_configs_name_the_field() {
         let base = ExploreConfig::palpation().unwrap();
         for (c, field) in [

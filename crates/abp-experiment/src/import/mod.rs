@@ -4,7 +4,8 @@
 //! file, whose names carry the labels by a pattern such as
 //! `{identity}_{action}_{trial}`.
 //!
-//! The spec (a small RON file, [`ImportSpec`]) declares the axes, their units,
+//! The spec (a small RON file, [`ImportSpec`], or the same fields as command-line
+//! flags, [`ImportArgs`]) declares the axes, their units,
 //! the identity labels, the file-name pattern and the split rule. Every bad
 //! input is an [`ExperimentError::Import`] naming the file. The output is
 //! written atomically (a temporary sibling renamed into place, as
@@ -18,6 +19,10 @@ use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
 use crate::{ExperimentError, Result};
+
+mod args;
+
+pub use args::{ImportArgs, parse_axis, parse_identity};
 
 const SPLIT_KEY: u64 = 0x494D_504F_5254;
 
