@@ -205,7 +205,6 @@ fn run_explore(args: &SweepArgs, mut config: ExploreConfig, name: &str) -> anyho
         ("--sigma", args.sigma.is_some()),
         ("--info-gain", args.info_gain),
         ("--shard", args.shard.is_some()),
-        ("--resume", args.resume),
     ] {
         if set {
             bail!("{flag} does not apply to the exploration sweep");
@@ -228,7 +227,8 @@ fn run_explore(args: &SweepArgs, mut config: ExploreConfig, name: &str) -> anyho
         .clone()
         .unwrap_or_else(|| workspace_root().join("results").join(name));
     // The folder rule of the other sweeps: a new or empty folder, or one holding
-    // this same run (its manifest.ron; rerun in place); anything else needs --force.
+    // this same run (its manifest.ron; rerun in place, so --resume changes
+    // nothing: the run has no parts); anything else needs --force.
     let lock = abp_experiment::explore::claim_explore_output(
         &config,
         &workspace_root().join("datasets"),

@@ -128,8 +128,15 @@ fn benches(c: &mut Criterion) {
         InfoGainActions::new(&space, predictor.clone(), &InfoGainActionParams::default()).unwrap();
     let initial = abp_policy::ExplorationParams::new([]).check(64).unwrap();
     let mut spread = abp_policy::InfoGainSpread::new(
+        InfoGainActions::new(&space, predictor.clone(), &InfoGainActionParams::default()).unwrap(),
+        initial.clone(),
+    )
+    .unwrap();
+    // k = 26: what the training-split rule gives on palpation-phantom-2.
+    let mut robust = abp_policy::InfoGainRobust::new(
         InfoGainActions::new(&space, predictor, &InfoGainActionParams::default()).unwrap(),
         initial,
+        26,
     )
     .unwrap();
     let mut g = c.benchmark_group("info_gain_palpation_64x3_k5");
@@ -140,6 +147,12 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             spread.reset();
             black_box(spread.choose(black_box(&belief), &mut rng).unwrap())
+        })
+    });
+    g.bench_function("robust_choose", |b| {
+        b.iter(|| {
+            robust.reset();
+            black_box(robust.choose(black_box(&belief), &mut rng).unwrap())
         })
     });
     g.finish();
