@@ -1,9 +1,7 @@
 //! `inspect` reports contents and collects problems instead of stopping at the first.
 
-mod common;
-
+use crate::common::written;
 use abp_data::{DataError, MAX_PROBLEMS_PER_FILE, Split, inspect, write_npy_f64, write_npy_i64};
-use common::written;
 
 #[test]
 fn a_valid_dataset_reports_classes_counts_and_ranges() {

@@ -1,12 +1,10 @@
 //! Write-then-read is exact, and numpy-written files read correctly.
 
-mod common;
-
 use std::fs;
 
+use crate::common::{numpy_file, written};
 use abp_core::{ContactSet, Identity, JointClass, LocationAxis};
 use abp_data::{Dataset, MANIFEST_FILE, Manifest, Split, TapDtype, checksum, inspect};
-use common::{numpy_file, written};
 use proptest::prelude::*;
 use proptest::sample::Index;
 

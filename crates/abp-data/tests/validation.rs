@@ -1,15 +1,13 @@
 //! Every validation rule of `Dataset::read` gives a structured error naming the file.
 
-mod common;
-
 use std::fs;
 use std::path::Path;
 
+use crate::common::{dataset, manifest, write_raw, written};
 use abp_core::{ContactSet, JointClass};
 use abp_data::{
     DataError, Dataset, MANIFEST_FILE, Split, TapDtype, inspect, write_npy_f64, write_npy_i64,
 };
-use common::{dataset, manifest, write_raw, written};
 
 /// The error of `Dataset::read`, which `inspect` must report too.
 fn read_err(dir: &Path) -> DataError {
