@@ -53,6 +53,25 @@ impl<'a> ContactRef<'a> {
     }
 }
 
+/// Position of the first NaN or infinite value, if any.
+///
+/// Checks blocks without an early exit (so the check vectorises: a dataset of millions
+/// of samples is checked at memory speed), then searches only a block that failed.
+pub fn first_non_finite(values: &[f64]) -> Option<usize> {
+    const BLOCK: usize = 1024;
+    values.chunks(BLOCK).enumerate().find_map(|(b, chunk)| {
+        let all_finite = chunk.iter().fold(true, |ok, v| ok & v.is_finite());
+        if all_finite {
+            None
+        } else {
+            chunk
+                .iter()
+                .position(|v| !v.is_finite())
+                .map(|p| b * BLOCK + p)
+        }
+    })
+}
+
 fn check_values(samples: usize, channels: usize, values: &[f64]) -> Result<()> {
     let expected = samples * channels;
     if values.len() != expected || samples == 0 || channels == 0 {
@@ -61,7 +80,7 @@ fn check_values(samples: usize, channels: usize, values: &[f64]) -> Result<()> {
             found: values.len(),
         });
     }
-    if let Some(pos) = values.iter().position(|v| !v.is_finite()) {
+    if let Some(pos) = first_non_finite(values) {
         return Err(CoreError::NonFiniteSample {
             sample: pos / channels,
             channel: pos % channels,
@@ -156,7 +175,7 @@ impl ContactSet {
                 found: values.len(),
             });
         }
-        if let Some(pos) = values.iter().position(|v| !v.is_finite()) {
+        if let Some(pos) = first_non_finite(&values) {
             let within = pos % per;
             return Err(CoreError::NonFiniteSample {
                 sample: within / channels,
@@ -249,7 +268,28 @@ impl ContactSet {
 
 #[cfg(test)]
 mod tests {
+    use proptest::prelude::*;
+
     use super::*;
+
+    proptest! {
+        /// The blocked scan finds exactly the first bad value a plain search finds, for
+        /// bad values anywhere, including across block edges.
+        #[test]
+        fn first_non_finite_is_the_first_bad_position(
+            len in 0usize..5000,
+            bad in proptest::collection::vec((0usize..5000, 0u8..3), 0..4),
+        ) {
+            let mut values: Vec<f64> = (0..len).map(|i| i as f64 * 0.25 - 7.0).collect();
+            for (pos, kind) in bad {
+                if pos < len {
+                    values[pos] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][kind as usize];
+                }
+            }
+            let plain = values.iter().position(|v| !v.is_finite());
+            prop_assert_eq!(first_non_finite(&values), plain);
+        }
+    }
 
     #[test]
     fn contacts_are_sample_major_and_checked() {

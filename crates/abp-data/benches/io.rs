@@ -44,6 +44,8 @@ fn io(c: &mut Criterion) {
     group.sample_size(10);
     for dtype in [TapDtype::F32, TapDtype::F64] {
         let dir = root.path().join(format!("{dtype:?}"));
+        // Written once before any bench, so `cargo bench -- read_F32` alone finds it.
+        ds.write(&dir, dtype).unwrap();
         group.bench_function(format!("write_{dtype:?}"), |b| {
             b.iter(|| ds.write(&dir, dtype).unwrap())
         });

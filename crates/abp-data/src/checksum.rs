@@ -1,13 +1,16 @@
 //! A stable content hash of a dataset directory, to identify data in experiment manifests.
 //!
-//! FNV-1a 64 (a few lines, no dependency; not cryptographic, but ample to tell datasets
-//! apart) over, for each file of [`CHECKSUM_FILES`] in order: its relative path, a zero
-//! byte, its length as little-endian `u64`, then its bytes. The hash is of the *files*: the
+//! XXH3-64 (`xxhash-rust`; not cryptographic, but ample to tell datasets apart, and
+//! several GB/s where the FNV-1a 64 used before was byte-serial) over, for each file of
+//! [`CHECKSUM_FILES`] in order: its relative path, a zero byte, its length as
+//! little-endian `u64`, then its bytes. The hash is of the *files*: the
 //! same contacts written with another [`TapDtype`](crate::TapDtype) hash differently.
 
 use std::fs::File;
 use std::io::Read;
 use std::path::Path;
+
+use xxhash_rust::xxh3::Xxh3;
 
 use crate::{DataError, Result};
 
@@ -20,26 +23,15 @@ pub const CHECKSUM_FILES: [&str; 5] = [
     "test/labels.npy",
 ];
 
-const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
-const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
+/// The prefix of every checksum, naming its algorithm.
+pub const CHECKSUM_PREFIX: &str = "xxh3-64:";
 
-/// Incremental FNV-1a 64.
-struct Fnv1a(u64);
-
-impl Fnv1a {
-    fn update(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(FNV_PRIME);
-        }
-    }
-}
-
-/// The content hash of the dataset in `dir`, as `"fnv1a64:<16 hex digits>"`.
+/// The content hash of the dataset in `dir`, as `"xxh3-64:<16 hex digits>"`.
 ///
 /// Errors name a file that cannot be read. The dataset is not validated.
 pub fn checksum(dir: &Path) -> Result<String> {
-    let mut hash = Fnv1a(FNV_OFFSET);
-    let mut buf = vec![0u8; 1 << 16];
+    let mut hash = Xxh3::new();
+    let mut buf = vec![0u8; 1 << 18];
     for rel in CHECKSUM_FILES {
         let path = dir.join(rel);
         DataError::check_regular(&path)?;
@@ -61,7 +53,7 @@ pub fn checksum(dir: &Path) -> Result<String> {
             hash.update(&buf[..n]);
         }
     }
-    Ok(format!("fnv1a64:{:016x}", hash.0))
+    Ok(format!("{CHECKSUM_PREFIX}{:016x}", hash.digest()))
 }
 
 #[cfg(test)]
@@ -69,15 +61,23 @@ mod tests {
     use super::*;
 
     #[test]
-    fn fnv1a_matches_published_vectors() {
-        let h = |s: &[u8]| {
-            let mut f = Fnv1a(FNV_OFFSET);
-            f.update(s);
-            f.0
-        };
-        assert_eq!(h(b""), 0xcbf29ce484222325);
-        assert_eq!(h(b"a"), 0xaf63dc4c8601ec8c);
-        assert_eq!(h(b"foobar"), 0x85944171f73967e8);
+    fn the_hash_is_xxh3_64_of_the_framed_files() {
+        // The published XXH3-64 of the empty input (seed 0), so the format stays
+        // reproducible by any xxh3 implementation.
+        assert_eq!(Xxh3::new().digest(), 0x2d06_8005_38d3_94c2);
+        let dir = tempfile::tempdir().unwrap();
+        let mut framed = Vec::new();
+        for rel in CHECKSUM_FILES {
+            let p = dir.path().join(rel);
+            std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+            std::fs::write(&p, rel.repeat(3)).unwrap();
+            framed.extend_from_slice(rel.as_bytes());
+            framed.push(0);
+            framed.extend_from_slice(&(rel.len() as u64 * 3).to_le_bytes());
+            framed.extend_from_slice(rel.repeat(3).as_bytes());
+        }
+        let want = format!("xxh3-64:{:016x}", xxhash_rust::xxh3::xxh3_64(&framed));
+        assert_eq!(checksum(dir.path()).unwrap(), want);
     }
 
     #[test]
@@ -91,7 +91,7 @@ mod tests {
             std::fs::write(&p, rel).unwrap();
         }
         let a = checksum(dir.path()).unwrap();
-        assert_eq!(a.len(), "fnv1a64:".len() + 16);
+        assert_eq!(a.len(), CHECKSUM_PREFIX.len() + 16);
         assert_eq!(checksum(dir.path()).unwrap(), a);
         std::fs::write(dir.path().join("test/labels.npy"), "test/labels.npz").unwrap();
         assert_ne!(checksum(dir.path()).unwrap(), a);

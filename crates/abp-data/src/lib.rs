@@ -14,7 +14,7 @@ mod split;
 mod validate;
 mod write;
 
-pub use checksum::{CHECKSUM_FILES, checksum};
+pub use checksum::{CHECKSUM_FILES, CHECKSUM_PREFIX, checksum};
 pub use dataset::Dataset;
 pub use error::{DataError, Result};
 pub use inspect::{

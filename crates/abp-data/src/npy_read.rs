@@ -11,7 +11,7 @@ use std::fs::File;
 use std::io::{BufReader, Cursor, Read};
 use std::path::{Path, PathBuf};
 
-use npyz::{DType, NpyFile, NpyHeader, Order, TypeChar};
+use npyz::{DType, Endianness, NpyHeader, Order, TypeChar};
 
 use crate::{DataError, Result};
 
@@ -63,6 +63,7 @@ pub(crate) struct OpenNpy {
     header: NpyHeader,
     reader: BufReader<File>,
     elem: Elem,
+    big_endian: bool,
 }
 
 impl OpenNpy {
@@ -142,6 +143,7 @@ impl OpenNpy {
             }),
             std::cmp::Ordering::Equal => Ok(Self {
                 file,
+                big_endian: matches!(&dtype, DType::Plain(ts) if ts.endianness() == Endianness::Big),
                 header,
                 reader,
                 elem,
@@ -171,37 +173,46 @@ impl OpenNpy {
 
     /// Reads all elements as `f64` (float files only).
     pub(crate) fn read_f64(self) -> Result<Vec<f64>> {
-        let n = self.count();
         match self.elem {
-            Elem::F64 => self.collect::<f64, f64>(n, |v| v),
-            Elem::F32 => self.collect::<f32, f64>(n, f64::from),
+            Elem::F64 => self.collect(|b: [u8; 8], big| {
+                f64::from_bits(word(u64::from_le_bytes(b), u64::from_be_bytes(b), big))
+            }),
+            Elem::F32 => self.collect(|b: [u8; 4], big| {
+                f64::from(f32::from_bits(word(
+                    u32::from_le_bytes(b),
+                    u32::from_be_bytes(b),
+                    big,
+                )))
+            }),
             Elem::I32 | Elem::I64 => unreachable_kind(&self.file, "float"),
         }
     }
 
     /// Reads all elements as `i64` (integer files only).
     pub(crate) fn read_i64(self) -> Result<Vec<i64>> {
-        let n = self.count();
         match self.elem {
-            Elem::I64 => self.collect::<i64, i64>(n, |v| v),
-            Elem::I32 => self.collect::<i32, i64>(n, i64::from),
+            Elem::I64 => self
+                .collect(|b: [u8; 8], big| word(i64::from_le_bytes(b), i64::from_be_bytes(b), big)),
+            Elem::I32 => self.collect(|b: [u8; 4], big| {
+                i64::from(word(i32::from_le_bytes(b), i32::from_be_bytes(b), big))
+            }),
             Elem::F32 | Elem::F64 => unreachable_kind(&self.file, "integer"),
         }
     }
 
-    fn collect<T: npyz::Deserialize, U>(self, n: usize, conv: impl Fn(T) -> U) -> Result<Vec<U>> {
+    /// Reads the data section in blocks of bytes and converts each element with `conv`
+    /// (given the element's bytes and whether the file is big-endian). The size was
+    /// checked at open time, so the file holds exactly `count()` elements.
+    fn collect<const W: usize, U>(self, conv: impl Fn([u8; W], bool) -> U) -> Result<Vec<U>> {
+        /// Bytes read per block: large enough to amortise the call, small enough for L2.
+        const BLOCK: usize = 1 << 16;
+        let n = self.count();
         let OpenNpy {
             file,
-            header,
-            reader,
+            mut reader,
+            big_endian,
             ..
         } = self;
-        let data = NpyFile::with_header(header, reader)
-            .data::<T>()
-            .map_err(|e| DataError::NpyHeader {
-                file: file.clone(),
-                reason: e.to_string(),
-            })?;
         let mut out = Vec::new();
         // A file may really be this large (a sparse file declaring 10^9 rows): refuse
         // what cannot be allocated instead of aborting.
@@ -210,13 +221,28 @@ impl OpenNpy {
             values: n as u64,
             bytes: n as u128 * std::mem::size_of::<U>() as u128,
         })?;
-        for value in data {
-            out.push(conv(
-                value.map_err(|e| DataError::io(&file, "read data of", e))?,
-            ));
+        let mut block = vec![0u8; BLOCK - BLOCK % W];
+        let mut left = n;
+        while left > 0 {
+            let take = left.min(block.len() / W);
+            let bytes = &mut block[..take * W];
+            reader
+                .read_exact(bytes)
+                .map_err(|e| DataError::io(&file, "read data of", e))?;
+            out.extend(bytes.chunks_exact(W).map(|c| {
+                let mut b = [0u8; W];
+                b.copy_from_slice(c);
+                conv(b, big_endian)
+            }));
+            left -= take;
         }
         Ok(out)
     }
+}
+
+/// `little` or `big`, whichever the file's byte order says.
+fn word<T>(little: T, big: T, big_endian: bool) -> T {
+    if big_endian { big } else { little }
 }
 
 /// The element kind was checked at open time; reaching this is an internal mix-up that
@@ -347,6 +373,46 @@ mod tests {
         assert_eq!(shape, vec![2, 3, 4]);
         let expected: Vec<f64> = values.iter().map(|&v| f64::from(v)).collect();
         assert_eq!(read, expected);
+    }
+
+    #[test]
+    fn big_endian_files_of_every_dtype_read_as_their_values() {
+        let floats = [1.5f64, -2.25, 1e300, f64::MIN_POSITIVE];
+        let f8: Vec<u8> = floats.iter().flat_map(|v| v.to_be_bytes()).collect();
+        let f4: Vec<u8> = floats
+            .iter()
+            .flat_map(|&v| (v as f32).to_be_bytes())
+            .collect();
+        let ints = [7i64, -3, i64::from(i32::MAX) + 1, i64::MIN];
+        let i8: Vec<u8> = ints.iter().flat_map(|v| v.to_be_bytes()).collect();
+        let i4: Vec<u8> = [7i32, -3, i32::MAX, i32::MIN]
+            .iter()
+            .flat_map(|v| v.to_be_bytes())
+            .collect();
+        let dict = |d: &str| format!("{{'descr': '{d}', 'fortran_order': False, 'shape': (4,), }}");
+        let (_a, p) = write_tmp(&numpy_file(&dict(">f8"), &f8));
+        assert_eq!(read_npy_f64(&p).unwrap().1, floats);
+        let (_b, p) = write_tmp(&numpy_file(&dict(">f4"), &f4));
+        let want: Vec<f64> = floats.iter().map(|&v| f64::from(v as f32)).collect();
+        assert_eq!(read_npy_f64(&p).unwrap().1, want);
+        let (_c, p) = write_tmp(&numpy_file(&dict(">i8"), &i8));
+        assert_eq!(read_npy_i64(&p).unwrap().1, ints);
+        let (_d, p) = write_tmp(&numpy_file(&dict(">i4"), &i4));
+        assert_eq!(
+            read_npy_i64(&p).unwrap().1,
+            [7, -3, i64::from(i32::MAX), i64::from(i32::MIN)]
+        );
+    }
+
+    #[test]
+    fn arrays_longer_than_one_read_block_arrive_whole_and_in_order() {
+        let values: Vec<f32> = (0..40_000).map(|v| v as f32).collect();
+        let data: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+        let dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (40000,), }";
+        let (_d, p) = write_tmp(&numpy_file(dict, &data));
+        let read = read_npy_f64(&p).unwrap().1;
+        assert!(read.iter().zip(&values).all(|(&r, &v)| r == f64::from(v)));
+        assert_eq!(read.len(), values.len());
     }
 
     #[test]

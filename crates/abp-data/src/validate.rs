@@ -175,6 +175,10 @@ pub(crate) fn check_finite(
     samples: usize,
     channels: usize,
 ) -> Result<()> {
+    // The vectorised scan first; the positions only for a file that has a bad value.
+    if abp_core::first_non_finite(values).is_none() {
+        return Ok(());
+    }
     match non_finite(values, samples, channels).next() {
         Some((tap, sample, channel, value)) => Err(DataError::NonFinite {
             file: file.to_path_buf(),

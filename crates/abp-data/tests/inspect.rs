@@ -37,7 +37,7 @@ fn a_valid_dataset_reports_classes_counts_and_ranges() {
         "classes with zero taps (10):",
         "x[0]=0 mm, y[0]=-1 mm; diameter \"4 mm\"",
         "ch   2:",
-        "checksum: fnv1a64:",
+        "checksum: xxh3-64:",
         "OK: no problems found",
     ] {
         assert!(text.contains(needle), "missing {needle:?} in\n{text}");
