@@ -304,6 +304,20 @@ mod tests {
             "environment,policy,theta,trials,mean_contacts,se_contacts,mean_err,se_err,capped\n"
         ));
         assert!(!o.calibration.is_empty() && o.calibration.iter().all(|c| c.overall.0.is_finite()));
+        // The robust explorer is calibrated and checked like the other information-gain policies.
+        assert!(
+            o.calibration
+                .iter()
+                .any(|c| c.policy == ExplorePolicy::InfoGainRobust)
+        );
+        assert_eq!(
+            o.checks
+                .iter()
+                .filter(|c| c.name.starts_with("info-gain-robust"))
+                .count(),
+            2
+        );
+        assert!(report.contains("untaken actions of best expected gain"));
         let _ = std::fs::remove_dir_all(&tmp);
     }
 
