@@ -71,6 +71,22 @@ pub fn check_object_set(model: &[String], test: &[String], test_source: &str) ->
     Ok(())
 }
 
+/// `train` (labelled with joint (action, object) classes of `space`) relabelled with
+/// its objects only: the training set of a per-object model.
+pub(crate) fn pooled_by_object(space: &ClassSpace, train: &ContactSet) -> Result<ContactSet> {
+    let pooled: Vec<JointClass> = train
+        .classes()
+        .iter()
+        .map(|&c| JointClass(space.id_of(c)))
+        .collect();
+    Ok(ContactSet::new(
+        train.samples(),
+        train.channels(),
+        train.values().to_vec(),
+        pooled,
+    )?)
+}
+
 /// The trained object model of an action-chosen data set.
 #[derive(Debug, Clone)]
 pub struct ActionModel {
@@ -98,18 +114,7 @@ impl ActionModel {
         let histograms = match kind {
             ActionModelKind::PerOrientation => HistogramModel::train(space, train, &valid)?,
             ActionModelKind::PerObject => {
-                let pooled: Vec<JointClass> = train
-                    .classes()
-                    .iter()
-                    .map(|&c| JointClass(space.id_of(c)))
-                    .collect();
-                let set = ContactSet::new(
-                    train.samples(),
-                    train.channels(),
-                    train.values().to_vec(),
-                    pooled,
-                )?;
-                HistogramModel::train(&belief_space, &set, &valid)?
+                HistogramModel::train(&belief_space, &pooled_by_object(space, train)?, &valid)?
             }
         };
         Ok(Self {

@@ -100,17 +100,7 @@ pub fn action_predictor(model: &ActionModel, train: &ContactSet) -> Result<Conta
             }
         }
         ActionModelKind::PerObject => {
-            let pooled: Vec<JointClass> = train
-                .classes()
-                .iter()
-                .map(|&c| JointClass(space.id_of(c)))
-                .collect();
-            let set = ContactSet::new(
-                train.samples(),
-                train.channels(),
-                train.values().to_vec(),
-                pooled,
-            )?;
+            let set = crate::action_model::pooled_by_object(space, train)?;
             let (rows, _) = training_rows(model.histograms(), &set)?;
             for (t, &class) in train.classes().iter().enumerate() {
                 builder.push_log_row(space.loc_of(class), space.id_of(class), rows.row(t))?;

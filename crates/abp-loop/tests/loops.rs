@@ -349,6 +349,36 @@ impl ActionEnvironment for Table {
     }
 }
 
+/// `run_action_episode` over a [`Table`] of `rows` (one object row per action) with the
+/// session's stream, limits and thresholds.
+fn table_episode(
+    model: &ActionModel,
+    rows: Vec<Vec<f64>>,
+    policy: &mut dyn ActionPolicy,
+    params: &SessionParams,
+    expected: &mut [ActionDecision],
+) {
+    let mut env = Table {
+        n_actions: rows.len(),
+        rows,
+    };
+    let mut scratch = ActionScratch::new(Belief::uniform(model.belief_space()));
+    let limits = EpisodeLimits {
+        min_contacts: params.min_contacts,
+        max_contacts: params.max_contacts,
+    };
+    run_action_episode(
+        &mut env,
+        policy,
+        &mut scratch,
+        &params.thresholds,
+        limits,
+        &mut params.policy_rng(),
+        expected,
+    )
+    .unwrap();
+}
+
 fn palpation_like() -> (ClassSpace, ActionModel) {
     let (space, model, _) = palpation_with_train();
     (space, model)
@@ -404,26 +434,8 @@ fn an_action_session_repeats_run_action_episode_and_names_its_actions() {
             .unwrap();
         rows.push(out);
     }
-    let mut env = Table {
-        rows: rows.clone(),
-        n_actions: 3,
-    };
-    let mut scratch = ActionScratch::new(Belief::uniform(model.belief_space()));
     let mut expected = [ActionDecision::default(); 3];
-    let limits = EpisodeLimits {
-        min_contacts: params.min_contacts,
-        max_contacts: params.max_contacts,
-    };
-    run_action_episode(
-        &mut env,
-        &mut policy(),
-        &mut scratch,
-        &params.thresholds,
-        limits,
-        &mut params.policy_rng(),
-        &mut expected,
-    )
-    .unwrap();
+    table_episode(&model, rows.clone(), &mut policy(), &params, &mut expected);
 
     let mut session = ActionSession::new(Arc::clone(&model), Box::new(policy()), params).unwrap();
     assert_eq!(
@@ -559,23 +571,8 @@ fn an_info_gain_action_session_repeats_run_action_episode() {
             .unwrap();
         rows.push(out);
     }
-    let mut env = Table { rows, n_actions: 3 };
-    let mut scratch = ActionScratch::new(Belief::uniform(&belief_space));
     let mut expected = [ActionDecision::default(); 2];
-    let limits = EpisodeLimits {
-        min_contacts: params.min_contacts,
-        max_contacts: params.max_contacts,
-    };
-    run_action_episode(
-        &mut env,
-        &mut policy(),
-        &mut scratch,
-        &params.thresholds,
-        limits,
-        &mut params.policy_rng(),
-        &mut expected,
-    )
-    .unwrap();
+    table_episode(&model, rows, &mut policy(), &params, &mut expected);
     let mut session = ActionSession::new(Arc::new(model), Box::new(policy()), params).unwrap();
     let (mut got, mut actions) = (Vec::new(), Vec::new());
     while let Some(a) = session.next_action() {
