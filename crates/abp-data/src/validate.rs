@@ -263,17 +263,9 @@ pub(crate) fn check_no_empty(file: &Path, space: &ClassSpace, counts: &[usize]) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use abp_core::{Identity, LocationAxis};
 
     fn space() -> ClassSpace {
-        ClassSpace::new(
-            vec![
-                LocationAxis::new("x", "mm", 0.0, 1.0, 3).unwrap(),
-                LocationAxis::new("y", "mm", 0.0, 0.4, 4).unwrap(),
-            ],
-            Identity::labelled("rod", ["a", "b"]).unwrap(),
-        )
-        .unwrap()
+        abp_testkit::grid_space(&[3, 4], &["a", "b"])
     }
 
     #[test]

@@ -3,19 +3,12 @@
 
 use std::hint::black_box;
 
-use abp_core::{ClassMove, ClassSpace, Identity, LocationAxis};
+use abp_core::{ClassMove, ClassSpace};
 use abp_filter::{Belief, LikelihoodRows, move_decision, stop_decision};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn space() -> ClassSpace {
-    ClassSpace::new(
-        vec![
-            LocationAxis::new("x", "mm", 0.0, 1.0, 20).unwrap(),
-            LocationAxis::new("y", "mm", 0.0, 0.4, 10).unwrap(),
-        ],
-        Identity::labelled("rod", ["4", "6", "8", "10", "12"]).unwrap(),
-    )
-    .unwrap()
+    abp_testkit::solid_space()
 }
 
 /// A deterministic log-likelihood row in `[-15, 0]` peaked around one class.

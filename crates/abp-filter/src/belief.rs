@@ -212,17 +212,10 @@ impl Belief {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use abp_core::{Identity, LocationAxis};
+    use abp_core::Identity;
 
     fn space() -> ClassSpace {
-        ClassSpace::new(
-            vec![
-                LocationAxis::new("x", "mm", 0.0, 1.0, 4).unwrap(),
-                LocationAxis::new("y", "mm", 0.0, 0.4, 3).unwrap(),
-            ],
-            Identity::labelled("rod", ["a", "b"]).unwrap(),
-        )
-        .unwrap()
+        abp_testkit::grid_space(&[4, 3], &["a", "b"])
     }
 
     #[test]

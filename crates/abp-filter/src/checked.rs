@@ -125,17 +125,13 @@ impl Belief {
 
 #[cfg(test)]
 mod tests {
-    use abp_core::{ClassSpace, Identity, LocationAxis};
+    use abp_core::ClassSpace;
     use proptest::prelude::*;
 
     use super::*;
 
     fn space() -> ClassSpace {
-        ClassSpace::new(
-            vec![LocationAxis::new("x", "mm", 0.0, 1.0, 4).unwrap()],
-            Identity::labelled("rod", ["a", "b", "c"]).unwrap(),
-        )
-        .unwrap()
+        abp_testkit::grid_space(&[4], &["a", "b", "c"])
     }
 
     #[test]

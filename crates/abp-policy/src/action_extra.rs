@@ -198,10 +198,10 @@ impl ActionPolicy for IntrinsicProgress {
 mod tests {
     use super::*;
     use crate::{ContactPredictor, ExplorationParams, InfoGainActionParams};
-    use abp_core::{ClassSpace, Identity, stream_rng};
+    use abp_core::{ClassSpace, stream_rng};
 
     fn space() -> ClassSpace {
-        ClassSpace::identity_only(Identity::labelled("o", ["a", "b"]).unwrap()).unwrap()
+        abp_testkit::identity_space(&["a", "b"])
     }
 
     #[test]

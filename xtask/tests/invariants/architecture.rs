@@ -159,3 +159,15 @@ fn cli_and_report_dependencies_stay_where_they_belong() {
         }
     }
 }
+
+#[test]
+fn the_test_fixtures_crate_is_only_ever_a_dev_dependency() {
+    for name in workspace_crates() {
+        if name != "abp-testkit" {
+            assert!(
+                !all(&name).contains("abp-testkit"),
+                "{name} depends on abp-testkit as a normal dependency; it is for tests and benches only"
+            );
+        }
+    }
+}
