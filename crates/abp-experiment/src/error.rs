@@ -22,14 +22,14 @@ pub enum ExperimentError {
         /// Parser message (with line and column).
         reason: String,
     },
-    /// Something has the wrong number of axes or entries.
-    #[error("{what} has {found} axes/entries, expected {expected}")]
-    AxesMismatch {
-        /// What was checked.
+    /// Two buffers or lists that must have the same length do not.
+    #[error("{what}: {found} entries, expected {expected}")]
+    LengthMismatch {
+        /// What was checked, in the user's words.
         what: String,
-        /// Expected count.
+        /// Expected length.
         expected: usize,
-        /// Found count.
+        /// Found length.
         found: usize,
     },
     /// A likelihood row has no finite entry.
@@ -45,6 +45,17 @@ pub enum ExperimentError {
         dataset: PathBuf,
         /// Split name.
         split: &'static str,
+        /// How many classes are missing.
+        count: usize,
+        /// One missing class, described.
+        example: String,
+    },
+    /// Data handed to a predictor or a replay (not a dataset folder) lacks
+    /// contacts for some classes.
+    #[error("{what} has no contacts for {count} classes, e.g. {example}")]
+    ClassesWithoutContacts {
+        /// The data, e.g. "the training split given to the information-gain predictor".
+        what: String,
         /// How many classes are missing.
         count: usize,
         /// One missing class, described.
@@ -102,6 +113,14 @@ pub enum ExperimentError {
         /// What is wrong.
         reason: String,
     },
+    /// A results file (table, part file, manifest) could not be written.
+    #[error("{}: cannot write: {reason}", path.display())]
+    WriteFailed {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        reason: String,
+    },
     /// Drawing a figure failed.
     #[error("{}: cannot draw figure: {reason}", path.display())]
     Plot {
@@ -114,6 +133,12 @@ pub enum ExperimentError {
     #[error("{what} is not supported here")]
     Unsupported {
         /// What was asked for.
+        what: String,
+    },
+    /// An internal invariant does not hold: a bug in abp, not a bad input.
+    #[error("internal error (a bug in abp, please report it): {what}")]
+    Internal {
+        /// The invariant that failed.
         what: String,
     },
     /// `dataset import`: a recording file or the import spec is unusable.
@@ -166,4 +191,42 @@ pub type Result<T, E = ExperimentError> = std::result::Result<T, E>;
 pub(crate) fn io_err(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> ExperimentError {
     let path = path.into();
     move |source| ExperimentError::Io { path, source }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_say_what_happened_and_name_the_file_or_field() {
+        let write = ExperimentError::WriteFailed {
+            path: "out/results.csv".into(),
+            reason: "disk full".into(),
+        };
+        assert_eq!(write.to_string(), "out/results.csv: cannot write: disk full");
+        let len = ExperimentError::LengthMismatch {
+            what: "arm set field `fixation_classes`".into(),
+            expected: 3,
+            found: 2,
+        };
+        assert_eq!(
+            len.to_string(),
+            "arm set field `fixation_classes`: 2 entries, expected 3"
+        );
+        let classes = ExperimentError::ClassesWithoutContacts {
+            what: "the replayed test split".into(),
+            count: 2,
+            example: "object \"cube\"".into(),
+        };
+        assert!(
+            classes
+                .to_string()
+                .starts_with("the replayed test split has no contacts for 2 classes"),
+            "{classes}"
+        );
+        let bug = ExperimentError::Internal {
+            what: "a live part without a live hand".into(),
+        };
+        assert!(bug.to_string().contains("bug in abp"), "{bug}");
+    }
 }

@@ -59,9 +59,8 @@ impl ReplaySetup {
         let mut builder = ContactPredictor::builder(1, n)?;
         for (c, list) in by_class.iter().enumerate() {
             if list.is_empty() {
-                return Err(ExperimentError::MissingClasses {
-                    dataset: "training split".into(),
-                    split: "train",
+                return Err(ExperimentError::ClassesWithoutContacts {
+                    what: "the training split given to the information-gain predictor".into(),
                     count: 1,
                     example: format!("joint class {c}"),
                 });
@@ -192,7 +191,7 @@ pub fn build_policy(
         )?),
         Steering::InfoGain => {
             let Some(predictor) = &setup.predictor else {
-                return Err(ExperimentError::Unsupported {
+                return Err(ExperimentError::Internal {
                     what: "information-gain steering without a contact predictor".into(),
                 });
             };
@@ -248,7 +247,7 @@ pub fn run_steering_observed(
             |(policy, env, scratch), trial| {
                 let policy = policy
                     .as_mut()
-                    .ok_or_else(|| ExperimentError::Unsupported {
+                    .ok_or_else(|| ExperimentError::Internal {
                         what: "a policy that fails to build on a worker".into(),
                     })?;
                 let (start_location, identity) = trial_start(space, params.seed, trial);

@@ -65,7 +65,7 @@ pub(crate) fn ron_options() -> ron::Options {
 fn pretty<T: Serialize>(value: &T, path: &Path) -> Result<String> {
     ron_options()
         .to_string_pretty(value, ron::ser::PrettyConfig::default().struct_names(false))
-        .map_err(|e| ExperimentError::CorruptResults {
+        .map_err(|e| ExperimentError::WriteFailed {
             path: path.to_path_buf(),
             reason: e.to_string(),
         })
@@ -387,7 +387,7 @@ pub fn write_part<T: Serialize>(path: &Path, identity: &RunIdentity, part: &T) -
     // SOLID sweep's are 30 MB pretty-printed against 7.6 MB compact.
     let text = ron_options()
         .to_string(&envelope)
-        .map_err(|e| ExperimentError::CorruptResults {
+        .map_err(|e| ExperimentError::WriteFailed {
             path: path.to_path_buf(),
             reason: e.to_string(),
         })?;

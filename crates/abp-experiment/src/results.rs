@@ -10,8 +10,16 @@ use crate::montecarlo::{OutcomeStats, SteeringResult};
 use crate::{ExperimentError, Result};
 
 fn csv_err(e: impl std::fmt::Display) -> ExperimentError {
-    ExperimentError::CorruptResults {
-        path: "results.csv".into(),
+    write_err("results.csv", e)
+}
+
+fn location_err(e: impl std::fmt::Display) -> ExperimentError {
+    write_err("per_location.csv", e)
+}
+
+fn write_err(file: &str, e: impl std::fmt::Display) -> ExperimentError {
+    ExperimentError::WriteFailed {
+        path: file.into(),
         reason: e.to_string(),
     }
 }
@@ -91,8 +99,8 @@ pub fn per_location_csv(space: &ClassSpace, results: &[SteeringResult]) -> Resul
     let first_ref: Vec<&str> = first.iter().map(String::as_str).collect();
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(header(space, &first_ref, &STAT_COLUMNS))
-        .map_err(csv_err)?;
-    let mut out = w.into_inner().map_err(csv_err)?;
+        .map_err(location_err)?;
+    let mut out = w.into_inner().map_err(location_err)?;
     // One block of rows per configuration, formatted in parallel and joined in
     // order: the same bytes as writing the rows one after the other.
     use rayon::prelude::*;
@@ -126,8 +134,8 @@ fn per_location_rows(space: &ClassSpace, r: &SteeringResult) -> Result<Vec<u8>> 
                     .map(|(a, axis)| axis.value(grid.coord(l, a)).to_string()),
             );
             rec.extend(stats_fields(s));
-            w.write_record(rec).map_err(csv_err)?;
+            w.write_record(rec).map_err(location_err)?;
         }
     }
-    w.into_inner().map_err(csv_err)
+    w.into_inner().map_err(location_err)
 }

@@ -21,7 +21,7 @@ fn cell(v: Option<f64>) -> String {
 
 /// The `accuracy.csv` bytes.
 pub(super) fn accuracy_csv(space: &ClassSpace, acc: &Accuracy) -> Result<Vec<u8>> {
-    let err = |e: csv::Error| ExperimentError::CorruptResults {
+    let err = |e: csv::Error| ExperimentError::WriteFailed {
         path: ACCURACY_CSV.into(),
         reason: e.to_string(),
     };

@@ -27,8 +27,8 @@ impl<'a> ReplayHandEnvironment<'a> {
         let space = hand.index().space();
         let axis = super::config::orientation_axis(space)?;
         if table.rows() != hand.index().set().len() || table.cols() != space.n_id() {
-            return Err(ExperimentError::AxesMismatch {
-                what: "replay likelihood table rows x objects".into(),
+            return Err(ExperimentError::LengthMismatch {
+                what: "replay likelihood table (recorded grasps x objects)".into(),
                 expected: hand.index().set().len() * space.n_id(),
                 found: table.rows() * table.cols(),
             });

@@ -167,9 +167,8 @@ impl ReplaySplit {
             .collect();
         if let Some(&n) = missing.first() {
             let c = abp_core::JointClass(n);
-            return Err(ExperimentError::MissingClasses {
-                dataset: "the replayed data".into(),
-                split: "test",
+            return Err(ExperimentError::ClassesWithoutContacts {
+                what: "the replayed test split".into(),
                 count: missing.len(),
                 example: format!(
                     "orientation {} deg, object {:?}",
@@ -250,7 +249,7 @@ where
             },
             |(policy, env, scratch), trial| {
                 let (Some(policy), Some(env)) = (policy.as_mut(), env.as_mut()) else {
-                    return Err(ExperimentError::Unsupported {
+                    return Err(ExperimentError::Internal {
                         what: "a policy or environment that fails to build on a worker".into(),
                     });
                 };

@@ -98,7 +98,7 @@ impl PolicyFactory {
             )?),
             HandPolicy::Intrinsic => {
                 let Some(theta) = theta else {
-                    return Err(ExperimentError::Unsupported {
+                    return Err(ExperimentError::Internal {
                         what: "intrinsic motivation without a belief threshold (Eq. 8 reads it)"
                             .into(),
                     });
@@ -111,13 +111,13 @@ impl PolicyFactory {
             }
             HandPolicy::InfoGain => {
                 let Some(predictor) = &self.predictor else {
-                    return Err(ExperimentError::Unsupported {
+                    return Err(ExperimentError::Internal {
                         what: "information gain without a contact predictor".into(),
                     });
                 };
                 if predictor.n_actions() != self.n_actions {
-                    return Err(ExperimentError::AxesMismatch {
-                        what: "contact predictor actions".into(),
+                    return Err(ExperimentError::LengthMismatch {
+                        what: "orientations (actions) of the information-gain contact predictor".into(),
                         expected: self.n_actions,
                         found: predictor.n_actions(),
                     });

@@ -58,9 +58,8 @@ pub fn build_predictor(model: &HandModel, sets: &[&ContactSet]) -> Result<Contac
     }
     builder.build().map_err(|e| match e {
         abp_policy::PolicyError::MissingPrediction { action, class } => {
-            ExperimentError::MissingClasses {
-                dataset: "the information-gain predictor".into(),
-                split: "train",
+            ExperimentError::ClassesWithoutContacts {
+                what: "the grasps given to the information-gain predictor (training split and re-simulated grasps)".into(),
                 count: 1,
                 example: format!(
                     "orientation {} deg, object {:?}",

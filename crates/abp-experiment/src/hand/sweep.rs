@@ -396,7 +396,7 @@ pub fn run_hand_sweep(
                 observer,
             ),
             HandEnvironmentKind::Live => {
-                let hand = live.as_ref().ok_or_else(|| ExperimentError::Unsupported {
+                let hand = live.as_ref().ok_or_else(|| ExperimentError::Internal {
                     what: "a live part without a live hand".into(),
                 })?;
                 run_live(

@@ -25,7 +25,7 @@ pub(crate) const RESULTS_COLUMNS: [&str; 9] = [
 
 /// Names the table a CSV write failed in.
 pub(crate) fn csv_err(file: &'static str) -> impl Fn(csv::Error) -> ExperimentError {
-    move |e| ExperimentError::CorruptResults {
+    move |e| ExperimentError::WriteFailed {
         path: file.into(),
         reason: e.to_string(),
     }
@@ -56,7 +56,7 @@ pub(super) fn results_csv(results: &HandResults) -> Result<Vec<u8>> {
             .map_err(&err)?;
         }
     }
-    w.into_inner().map_err(|e| ExperimentError::CorruptResults {
+    w.into_inner().map_err(|e| ExperimentError::WriteFailed {
         path: "results.csv".into(),
         reason: e.to_string(),
     })
@@ -91,7 +91,7 @@ pub(super) fn confusion_csv(results: &HandResults, identity: &Identity) -> Resul
             }
         }
     }
-    w.into_inner().map_err(|e| ExperimentError::CorruptResults {
+    w.into_inner().map_err(|e| ExperimentError::WriteFailed {
         path: "confusion.csv".into(),
         reason: e.to_string(),
     })

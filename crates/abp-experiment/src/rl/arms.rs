@@ -33,8 +33,8 @@ impl TryFrom<RawArmSet> for ArmSet {
 
     fn try_from(raw: RawArmSet) -> Result<Self> {
         if raw.fixation.len() != raw.fixation_classes.len() {
-            return Err(ExperimentError::AxesMismatch {
-                what: "fixation classes".into(),
+            return Err(ExperimentError::LengthMismatch {
+                what: "arm set field `fixation_classes` (one per `fixation` point)".into(),
                 expected: raw.fixation.len(),
                 found: raw.fixation_classes.len(),
             });

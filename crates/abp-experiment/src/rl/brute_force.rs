@@ -106,8 +106,8 @@ impl BruteForceMap {
     /// first episodes of the same streams, as [`run_brute_force_half`] gives).
     pub fn without(&self, part: &BruteForceMap) -> Result<BruteForceMap> {
         if part.cells.len() != self.cells.len() || part.episodes > self.episodes {
-            return Err(crate::ExperimentError::AxesMismatch {
-                what: "split-half brute-force map".into(),
+            return Err(crate::ExperimentError::LengthMismatch {
+                what: "cells of the split-half brute-force map (parts/brute_force_half.ron)".into(),
                 expected: self.cells.len(),
                 found: part.cells.len(),
             });
@@ -340,8 +340,8 @@ pub fn run_brute_force(
             });
         }
     }
-    let fixed = fixed.ok_or(crate::ExperimentError::AxesMismatch {
-        what: "fixed arm fixation index".into(),
+    let fixed = fixed.ok_or(crate::ExperimentError::LengthMismatch {
+        what: "fixation points of the arm set, looking for the fixed arm's fixation index".into(),
         expected: n_fix,
         found: fixed_col,
     })?;

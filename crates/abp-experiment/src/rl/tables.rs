@@ -10,7 +10,7 @@ use super::learning::regret_checkpoints;
 use crate::{ExperimentError, Result};
 
 fn csv_err(file: &'static str) -> impl Fn(csv::Error) -> ExperimentError {
-    move |e| ExperimentError::CorruptResults {
+    move |e| ExperimentError::WriteFailed {
         path: file.into(),
         reason: e.to_string(),
     }
@@ -23,7 +23,7 @@ fn table(file: &'static str, header: &[&str], rows: Vec<Vec<String>>) -> Result<
     for r in rows {
         w.write_record(r).map_err(&err)?;
     }
-    w.into_inner().map_err(|e| ExperimentError::CorruptResults {
+    w.into_inner().map_err(|e| ExperimentError::WriteFailed {
         path: file.into(),
         reason: e.to_string(),
     })
