@@ -21,6 +21,7 @@ mod prepare;
 pub mod report;
 mod results;
 pub mod rl;
+pub mod runner;
 pub mod solid;
 mod stats;
 

@@ -16,53 +16,18 @@ use std::time::Instant;
 use abp_core::ClassSpace;
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ResolvedSolidSweep, SolidSweepConfig};
+use crate::Result;
+use crate::config::{ResolvedSolidSweep, SolidSweepConfig, Steering};
 use crate::held_out_rows;
-use crate::montecarlo::{MonteCarloParams, SteeringResult, run_steering_observed};
+use crate::montecarlo::{MonteCarloParams, ReplaySetup, SteeringResult, run_steering_observed};
 use crate::observer::SweepObserver;
-use crate::output::{
-    ClaimMode, OutputDir, RunIdentity, Shard, SweepIdentity, claim_output, load_part, read_part,
-    read_ron, write_atomic, write_part, write_ron,
-};
-use crate::pool::build_pool;
+use crate::output::{OutputDir, RunIdentity, Shard, SweepIdentity, write_atomic};
 use crate::prepare::{prepare_replay, resolve_dataset};
 use crate::report::{Check, Report};
 use crate::results::{per_location_csv, results_csv};
-use crate::{ExperimentError, Result};
+use crate::runner::{Finished, PartSpec, RunTimes, Sweep, SweepManifest, merge_sweep, run_sweep};
 
-/// How and where a sweep runs (everything that is not the experiment itself).
-#[derive(Debug, Clone)]
-pub struct SweepOptions {
-    /// Output folder.
-    pub out: PathBuf,
-    /// Skip configurations already finished in `out` (the manifest must match).
-    pub resume: bool,
-    /// Move whatever else `out` holds aside (to `<out>.old-<n>`) instead of refusing.
-    pub force: bool,
-    /// Run only this shard of the configurations.
-    pub shard: Option<Shard>,
-    /// Worker threads (`None`: all cores).
-    pub threads: Option<usize>,
-    /// Source revision to record in the manifest.
-    pub git_revision: Option<String>,
-    /// Root of `datasets/` (recipes are built into `<root>/build/<name>`).
-    pub datasets_root: PathBuf,
-}
-
-impl SweepOptions {
-    /// Checks the options (`threads` in range, see [`crate::limits`]) before anything is written.
-    pub fn check(&self) -> Result<()> {
-        crate::limits::check_threads(self.threads)
-    }
-
-    /// The claim mode of these options.
-    pub fn claim_mode(&self) -> ClaimMode {
-        ClaimMode {
-            resume: self.resume,
-            force: self.force,
-        }
-    }
-}
+pub use crate::runner::SweepOptions;
 
 /// Wall-clock figures of a run.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -118,7 +83,7 @@ pub struct SolidOutcome {
     pub phases: Vec<(&'static str, f64)>,
 }
 
-fn label(result_index: usize, steering: &crate::config::Steering) -> String {
+fn label(result_index: usize, steering: &Steering) -> String {
     format!(
         "#{result_index} {} theta_loc={} sigma={}",
         steering.policy_name(),
@@ -127,7 +92,102 @@ fn label(result_index: usize, steering: &crate::config::Steering) -> String {
     )
 }
 
-/// Runs (or resumes) a SOLID sweep and writes its output folder.
+impl SweepManifest for SolidManifest {
+    fn shard(&self) -> Option<Shard> {
+        self.shard
+    }
+
+    fn set_shard(&mut self, shard: Option<Shard>) {
+        self.shard = shard;
+    }
+
+    fn carry_timings(&mut self, previous: &Self) {
+        self.timings
+            .configs_s
+            .clone_from(&previous.timings.configs_s);
+        self.timings
+            .configs_s
+            .resize(self.config.steering.len(), None);
+    }
+
+    fn clear_timings(&mut self) {
+        self.timings.configs_s = vec![None; self.config.steering.len()];
+        self.timings.monte_carlo_s = 0.0;
+    }
+
+    fn part_seconds(&self, index: usize, _part: &PartSpec) -> Option<f64> {
+        self.timings.configs_s.get(index).copied().flatten()
+    }
+
+    fn record_part(&mut self, index: usize, _part: &PartSpec, seconds: f64) {
+        if let Some(slot) = self.timings.configs_s.get_mut(index) {
+            *slot = Some(seconds);
+        }
+    }
+
+    fn record_run(&mut self, run: &RunTimes) {
+        self.timings.monte_carlo_s = run.total_s;
+    }
+}
+
+/// The SOLID sweep on the runner: one part per steering configuration.
+struct SolidSweep {
+    setup: ReplaySetup,
+    steering: Vec<Steering>,
+    params: MonteCarloParams,
+}
+
+impl Sweep for SolidSweep {
+    const KIND: &'static str = "solid";
+    type Manifest = SolidManifest;
+    type Part = SteeringResult;
+    type Results = Vec<SteeringResult>;
+
+    fn parts(manifest: &SolidManifest) -> Vec<PartSpec> {
+        manifest
+            .config
+            .steering
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                PartSpec::new(
+                    format!("configs/{i:04}.ron"),
+                    label(i, s),
+                    manifest.config.trials,
+                    "monte_carlo",
+                )
+            })
+            .collect()
+    }
+
+    fn accepts(&self, index: usize, part: &SteeringResult) -> bool {
+        self.steering.get(index) == Some(&part.steering)
+    }
+
+    fn run_part(
+        &self,
+        index: usize,
+        _done: &[Option<SteeringResult>],
+        observer: &dyn SweepObserver,
+    ) -> Result<SteeringResult> {
+        run_steering_observed(&self.setup, &self.steering[index], &self.params, observer)
+    }
+
+    fn finalise(
+        out: &OutputDir,
+        manifest: &SolidManifest,
+        parts: Vec<SteeringResult>,
+        phases: &mut Vec<(&'static str, f64)>,
+    ) -> Result<Finished<Vec<SteeringResult>>> {
+        let checks = finalize_timed(out, manifest, &parts, phases)?;
+        Ok(Finished {
+            results: parts,
+            checks,
+        })
+    }
+}
+
+/// Runs (or resumes, or runs one shard of) a SOLID sweep and writes its output folder.
 pub fn run_solid_sweep(
     config: &SolidSweepConfig,
     options: &SweepOptions,
@@ -140,10 +200,7 @@ pub fn run_solid_sweep(
     let mut prepared = prepare_replay(&dir, &config.model)?;
     phases.extend(prepared.phases.iter().copied());
     let resolved = config.resolve(&prepared.setup.space)?;
-    if resolved
-        .steering
-        .contains(&crate::config::Steering::InfoGain)
-    {
+    if resolved.steering.contains(&Steering::InfoGain) {
         // Held-out rows (two folds of the training split), or in-sample rows when a
         // class has a single training contact.
         let params = prepared.model.params();
@@ -162,8 +219,7 @@ pub fn run_solid_sweep(
                 .clone()
                 .with_predictor(&rows, &prepared.dataset.train, 2)?;
     }
-    let out = OutputDir::new(&options.out);
-    let mut manifest = SolidManifest {
+    let manifest = SolidManifest {
         kind: "solid".into(),
         config: resolved.clone(),
         space: prepared.setup.space.clone(),
@@ -177,107 +233,30 @@ pub fn run_solid_sweep(
             ..Timings::default()
         },
     };
-    let pool = build_pool(options.threads)?;
-    let identity = manifest.identity()?;
-    let claim = claim_output(&out, &manifest, options.claim_mode())?;
-    if let Some(previous) = &claim.previous {
-        manifest
-            .timings
-            .configs_s
-            .clone_from(&previous.timings.configs_s);
-        manifest
-            .timings
-            .configs_s
-            .resize(resolved.steering.len(), None);
-    }
-    out.create()?;
-    write_ron(&out.manifest(), &manifest)?;
-    let params = MonteCarloParams {
-        theta_id: resolved.theta_id.clone(),
-        fixation: resolved.fixation.clone(),
-        trials: resolved.trials,
-        seed: resolved.seed,
-        max_contacts: resolved.max_contacts,
-        trajectories: resolved.trajectories,
+    let sweep = SolidSweep {
+        setup: prepared.setup,
+        params: MonteCarloParams {
+            theta_id: resolved.theta_id.clone(),
+            fixation: resolved.fixation.clone(),
+            trials: resolved.trials,
+            seed: resolved.seed,
+            max_contacts: resolved.max_contacts,
+            trajectories: resolved.trajectories,
+        },
+        steering: resolved.steering,
     };
-    let owned: Vec<usize> = (0..resolved.steering.len())
-        .filter(|&i| options.shard.is_none_or(|s| s.owns(i)))
-        .collect();
-    observer.planned(owned.len(), resolved.trials);
-    let mc_start = Instant::now();
-    // Results run here are kept (not read back from their files for the tables).
-    let mut fresh: Vec<Option<SteeringResult>> = vec![None; resolved.steering.len()];
-    let mut saving = 0.0;
-    for &i in &owned {
-        let steering = &resolved.steering[i];
-        let name = label(i, steering);
-        let file = out.config_file(i);
-        if options.resume
-            && read_part::<SteeringResult>(&file, &identity)?
-                .is_some_and(|r| r.steering == *steering)
-        {
-            observer.skipped(i, &name);
-            continue;
-        }
-        observer.started(i, &name);
-        let start = Instant::now();
-        let result =
-            pool.install(|| run_steering_observed(&prepared.setup, steering, &params, observer))?;
-        let save = Instant::now();
-        write_part(&file, &identity, &result)?;
-        fresh[i] = Some(result);
-        let secs = start.elapsed().as_secs_f64();
-        manifest.timings.configs_s[i] = Some(secs);
-        write_ron(&out.manifest(), &manifest)?;
-        saving += save.elapsed().as_secs_f64();
-        observer.finished(i, &name, secs);
-    }
-    manifest.timings.monte_carlo_s = mc_start.elapsed().as_secs_f64();
-    write_ron(&out.manifest(), &manifest)?;
-    let monte_carlo_s = manifest.timings.monte_carlo_s;
-    phases.push(("Monte Carlo (without saving)", monte_carlo_s - saving));
-    phases.push(("save configuration results (RON)", saving));
-    if options.shard.is_some() {
-        drop(claim);
-        return Ok(SolidOutcome {
-            out: options.out.clone(),
-            results: Vec::new(),
-            checks: Vec::new(),
-            monte_carlo_s,
-            phases,
-        });
-    }
-    let lap = Instant::now();
-    let results = load_results(&out, &resolved, &identity, fresh)?;
-    phases.push(("load resumed results", lap.elapsed().as_secs_f64()));
-    let checks = finalize_timed(&out, &manifest, &results, &mut phases)?;
-    drop(claim);
+    let run = run_sweep(sweep, manifest, options, observer, phases)?;
+    let (results, checks) = match run.finished {
+        Some(f) => (f.results, f.checks),
+        None => (Vec::new(), Vec::new()),
+    };
     Ok(SolidOutcome {
         out: options.out.clone(),
         results,
         checks,
-        monte_carlo_s,
-        phases,
+        monte_carlo_s: run.manifest.timings.monte_carlo_s,
+        phases: run.phases,
     })
-}
-
-/// Every configuration's results: those run now from memory, the others from
-/// their part files (which must belong to this run).
-fn load_results(
-    out: &OutputDir,
-    resolved: &ResolvedSolidSweep,
-    identity: &RunIdentity,
-    fresh: Vec<Option<SteeringResult>>,
-) -> Result<Vec<SteeringResult>> {
-    fresh
-        .into_iter()
-        .take(resolved.steering.len())
-        .enumerate()
-        .map(|(i, r)| match r {
-            Some(r) => Ok(r),
-            None => load_part(&out.config_file(i), identity),
-        })
-        .collect()
 }
 
 /// Writes the tables, figures and report of a complete sweep; returns the checks.
@@ -385,92 +364,15 @@ fn summary_table(
     (header, rows)
 }
 
-/// Merges shard folders of one sweep into `out`, giving the same tables and
-/// figures as an unsharded run. `out` follows the folder rule of
-/// [`crate::output`]: it may be absent, empty or hold this very merged sweep;
-/// anything else is refused unless `force` moves it aside.
+/// Merges shard folders of one SOLID sweep into `out`, giving the same tables
+/// and figures as an unsharded run ([`crate::runner::merge_sweep`]).
 pub fn merge_solid(shards: &[PathBuf], out: &Path, force: bool) -> Result<SolidOutcome> {
-    let Some(first) = shards.first() else {
-        return Err(ExperimentError::Merge {
-            reason: "no shard folders given".into(),
-        });
-    };
-    let read_shard = |dir: &Path| -> Result<SolidManifest> {
-        let d = OutputDir::new(dir);
-        match crate::output::inspect_folder(dir)? {
-            crate::output::FolderContent::Sweep { kind } if kind == "solid" => {
-                read_ron(&d.manifest())
-            }
-            other => Err(ExperimentError::Merge {
-                reason: format!(
-                    "{} is not a SOLID shard folder: it {}",
-                    dir.display(),
-                    other.describe()
-                ),
-            }),
-        }
-    };
-    let base = read_shard(first)?;
-    let base_id = base.identity()?;
-    let n = base.config.steering.len();
-    let mut found: Vec<Option<(PathBuf, RunIdentity)>> = vec![None; n];
-    let mut timings = vec![None; n];
-    for dir in shards {
-        let d = OutputDir::new(dir);
-        let m = read_shard(dir)?;
-        let id = m.identity()?;
-        if let Some(reason) = id.difference(&base_id.with_shard(id.shard())) {
-            return Err(ExperimentError::Merge {
-                reason: format!(
-                    "{} is not a shard of the same sweep as {}: {reason}",
-                    dir.display(),
-                    first.display()
-                ),
-            });
-        }
-        for i in 0..n {
-            let f = d.config_file(i);
-            if f.exists() && found[i].is_none() {
-                found[i] = Some((f, id.clone()));
-                timings[i] = m.timings.configs_s.get(i).copied().flatten();
-            }
-        }
-    }
-    if let Some(i) = found.iter().position(Option::is_none) {
-        return Err(ExperimentError::Merge {
-            reason: format!("configuration {i} is in none of the shard folders"),
-        });
-    }
-    let mut manifest = base;
-    manifest.shard = None;
-    manifest.timings.configs_s = timings;
-    manifest.timings.monte_carlo_s = manifest.timings.configs_s.iter().flatten().sum();
-    let merged_id = manifest.identity()?;
-    let mut results = Vec::with_capacity(n);
-    for (f, id) in found.iter().flatten() {
-        results.push(load_part::<SteeringResult>(f, id)?);
-    }
-    let out_dir = OutputDir::new(out);
-    let claim = claim_output(
-        &out_dir,
-        &manifest,
-        ClaimMode {
-            resume: true,
-            force,
-        },
-    )?;
-    out_dir.create()?;
-    for (i, r) in results.iter().enumerate() {
-        write_part(&out_dir.config_file(i), &merged_id, r)?;
-    }
-    write_ron(&out_dir.manifest(), &manifest)?;
-    let checks = finalize(&out_dir, &manifest, &results)?;
-    drop(claim);
+    let merged = merge_sweep::<SolidSweep>(shards, out, force)?;
     Ok(SolidOutcome {
         out: out.to_path_buf(),
-        results,
-        checks,
-        monte_carlo_s: manifest.timings.monte_carlo_s,
+        monte_carlo_s: merged.manifest.timings.monte_carlo_s,
+        results: merged.finished.results,
+        checks: merged.finished.checks,
         phases: Vec::new(),
     })
 }
