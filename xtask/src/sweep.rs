@@ -4,11 +4,12 @@ use std::path::PathBuf;
 
 use abp_experiment::config::{DatasetSource, SolidSweepConfig, SweepFile};
 use abp_experiment::explore::{ExploreConfig, run_explore as run_explore_sweep};
-use abp_experiment::hand::{HandSweepConfig, run_hand_sweep};
-use abp_experiment::output::Shard;
+use abp_experiment::hand::{HandSweepConfig, merge_hand, run_hand_sweep};
+use abp_experiment::output::{FolderContent, Shard, inspect_folder};
 use abp_experiment::report::checks_text;
-use abp_experiment::rl::{FixationSet, RlSweepConfig, run_rl_sweep};
-use abp_experiment::solid::{SweepOptions, merge_solid, run_solid_sweep};
+use abp_experiment::rl::{FixationSet, RlSweepConfig, merge_rl, run_rl_sweep};
+use abp_experiment::runner::SweepOptions;
+use abp_experiment::solid::{merge_solid, run_solid_sweep};
 use anyhow::bail;
 
 use crate::cli::{SweepArgs, SweepSub};
@@ -48,7 +49,6 @@ pub(crate) fn rl_config(
         ("--theta-loc", args.theta_loc.is_some()),
         ("--sigma", args.sigma.is_some()),
         ("--info-gain", args.info_gain),
-        ("--shard", args.shard.is_some()),
     ] {
         if set {
             bail!("{flag} does not apply to the rl sweep");
@@ -93,7 +93,8 @@ pub(crate) fn sweep_options(args: &SweepArgs, name: &str, shard: Option<Shard>) 
 
 fn run_rl(args: &SweepArgs, config: RlSweepConfig, name: &str) -> anyhow::Result<()> {
     let config = rl_config(args, config)?;
-    let options = sweep_options(args, name, None);
+    let (name, shard) = shard_name(args, name)?;
+    let options = sweep_options(args, &name, shard);
     let progress = Progress::new();
     let outcome = run_rl_sweep(&config, &options, &progress);
     progress.finish();
@@ -108,8 +109,50 @@ fn run_rl(args: &SweepArgs, config: RlSweepConfig, name: &str) -> anyhow::Result
         secs(t.comparison_s),
         outcome.skipped
     );
-    print!("{}", checks_text(&outcome.checks));
-    println!("report: {}", outcome.out.join("report.html").display());
+    done_text(&outcome.out, &outcome.checks, outcome.results.is_some());
+    Ok(())
+}
+
+/// The shard of `--shard` and the default output name of the sweep `name` with it.
+fn shard_name(args: &SweepArgs, name: &str) -> anyhow::Result<(String, Option<Shard>)> {
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let name = match shard {
+        Some(s) => format!("{name}-shard{}of{}", s.index, s.count),
+        None => name.to_string(),
+    };
+    Ok((name, shard))
+}
+
+/// The closing lines of a run: the checks and the report, or where a shard went.
+fn done_text(out: &std::path::Path, checks: &[abp_experiment::report::Check], finished: bool) {
+    if finished {
+        print!("{}", checks_text(checks));
+        println!("report: {}", out.join("report.html").display());
+    } else {
+        println!(
+            "shard written to {}; combine shards with `cargo xtask sweep merge DIR... --out DIR`",
+            out.display()
+        );
+    }
+}
+
+/// `cargo xtask sweep merge`: the kind of sweep is read from the first shard folder.
+fn merge(dirs: &[PathBuf], out: &std::path::Path, force: bool) -> anyhow::Result<()> {
+    let Some(first) = dirs.first() else {
+        bail!("sweep merge: give the shard folders to merge");
+    };
+    let checks = match inspect_folder(first)? {
+        FolderContent::Sweep { kind } if kind == "rl" => merge_rl(dirs, out, force)?.checks,
+        FolderContent::Sweep { kind } if kind == "hand" => merge_hand(dirs, out, force)?.checks,
+        // SOLID, or anything else: merge_solid names what the folder holds.
+        _ => merge_solid(dirs, out, force)?.checks,
+    };
+    println!(
+        "merged {} shard folder(s) into {}",
+        dirs.len(),
+        out.display()
+    );
+    print!("{}", checks_text(&checks));
     Ok(())
 }
 
@@ -123,7 +166,6 @@ pub(crate) fn hand_config(
         ("--sigma", args.sigma.is_some()),
         ("--fixation", args.fixation.is_some()),
         ("--info-gain", args.info_gain),
-        ("--shard", args.shard.is_some()),
     ] {
         if set {
             bail!("{flag} does not apply to the hand sweep");
@@ -147,7 +189,8 @@ pub(crate) fn hand_config(
 
 fn run_hand(args: &SweepArgs, config: HandSweepConfig, name: &str) -> anyhow::Result<()> {
     let config = hand_config(args, config)?;
-    let options = sweep_options(args, name, None);
+    let (name, shard) = shard_name(args, name)?;
+    let options = sweep_options(args, &name, shard);
     let progress = Progress::new();
     let outcome = run_hand_sweep(&config, &options, &progress);
     progress.finish();
@@ -162,8 +205,7 @@ fn run_hand(args: &SweepArgs, config: HandSweepConfig, name: &str) -> anyhow::Re
         secs(t.live_s),
         outcome.skipped
     );
-    print!("{}", checks_text(&outcome.checks));
-    println!("report: {}", outcome.out.join("report.html").display());
+    done_text(&outcome.out, &outcome.checks, outcome.results.is_some());
     Ok(())
 }
 
@@ -261,14 +303,7 @@ pub(crate) fn run(args: SweepArgs) -> anyhow::Result<()> {
         _ => {}
     }
     if let Some(SweepSub::Merge { dirs, out, force }) = &args.sub {
-        let outcome = merge_solid(dirs, out, *force)?;
-        println!(
-            "merged {} shard folder(s) into {}",
-            dirs.len(),
-            outcome.out.display()
-        );
-        print!("{}", checks_text(&outcome.checks));
-        return Ok(());
+        return merge(dirs, out, *force);
     }
     let plan = abp_experiment::evidence::RepeatPlan {
         recordings: args.recordings,
@@ -282,25 +317,13 @@ pub(crate) fn run(args: SweepArgs) -> anyhow::Result<()> {
         (SweepFile::Rl(c), name) => return run_rl(&args, c, &name),
         (SweepFile::Hand(c), name) => return run_hand(&args, c, &name),
     };
-    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
-    let name = match shard {
-        Some(s) => format!("{name}-shard{}of{}", s.index, s.count),
-        None => name,
-    };
+    let (name, shard) = shard_name(&args, &name)?;
     let options = sweep_options(&args, &name, shard);
     let progress = Progress::new();
     let outcome = run_solid_sweep(&config, &options, &progress);
     progress.finish();
     let outcome = outcome?;
     println!("Monte Carlo: {:.2} s", outcome.monte_carlo_s);
-    if outcome.results.is_empty() {
-        println!(
-            "shard written to {}; combine shards with `cargo xtask sweep merge DIR... --out DIR`",
-            outcome.out.display()
-        );
-    } else {
-        print!("{}", checks_text(&outcome.checks));
-        println!("report: {}", outcome.out.join("report.html").display());
-    }
+    done_text(&outcome.out, &outcome.checks, shard.is_none());
     Ok(())
 }

@@ -203,7 +203,10 @@ mod tests {
             path: "out/results.csv".into(),
             reason: "disk full".into(),
         };
-        assert_eq!(write.to_string(), "out/results.csv: cannot write: disk full");
+        assert_eq!(
+            write.to_string(),
+            "out/results.csv: cannot write: disk full"
+        );
         let len = ExperimentError::LengthMismatch {
             what: "arm set field `fixation_classes`".into(),
             expected: 3,

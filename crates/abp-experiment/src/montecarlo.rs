@@ -245,11 +245,9 @@ pub fn run_steering_observed(
                 )
             },
             |(policy, env, scratch), trial| {
-                let policy = policy
-                    .as_mut()
-                    .ok_or_else(|| ExperimentError::Internal {
-                        what: "a policy that fails to build on a worker".into(),
-                    })?;
+                let policy = policy.as_mut().ok_or_else(|| ExperimentError::Internal {
+                    what: "a policy that fails to build on a worker".into(),
+                })?;
                 let (start_location, identity) = trial_start(space, params.seed, trial);
                 env.start(
                     identity,

@@ -17,7 +17,7 @@ use abp_experiment::solid::SweepOptions;
 use abp_experiment::{ExperimentError, Silent};
 use abp_sim::HandSimParams;
 
-fn small_config() -> HandSweepConfig {
+pub(crate) fn small_config() -> HandSweepConfig {
     let mut c = HandSweepConfig {
         dataset: DatasetSource::Builtin("hand-6".into()),
         theta: vec![0.0, 0.5, 0.8, 0.95, 0.999],
@@ -88,7 +88,8 @@ fn sweep_is_identical_for_any_thread_count_writes_every_output_and_resumes() {
     let report = std::fs::read_to_string(a.join("report.html")).unwrap();
     assert!(report.contains("black triangle") && report.contains("fig9.svg"));
     // Every stat holds every trial.
-    for b in one.results.simulated.iter().chain(&one.results.live) {
+    let r = one.results.as_ref().unwrap();
+    for b in r.simulated.iter().chain(&r.live) {
         for s in &b.stats {
             assert_eq!(s.contacts.n as usize, b.trials);
             assert_eq!(s.confusion.iter().sum::<u64>() as usize, b.trials);

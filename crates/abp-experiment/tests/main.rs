@@ -9,4 +9,5 @@ mod hand;
 mod montecarlo;
 mod output_folder;
 mod rl;
+mod shards;
 mod sweep;

@@ -16,13 +16,13 @@ use abp_experiment::solid::SweepOptions;
 use abp_experiment::{ExperimentError, MeanSe, Silent, prepare_replay};
 use abp_model::HistogramParams;
 
-fn dataset() -> tempfile::TempDir {
+pub(crate) fn dataset() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     crate::common::write(&crate::common::synthetic(&[(8, 1.0)], 3, 6, 5), dir.path());
     dir
 }
 
-fn small_config(data: &Path) -> RlSweepConfig {
+pub(crate) fn small_config(data: &Path) -> RlSweepConfig {
     let mut c = RlSweepConfig {
         dataset: DatasetSource::Dir(data.to_path_buf()),
         theta_id: vec![0.0, 0.5, 0.9],
@@ -117,7 +117,10 @@ fn sweep_is_identical_for_any_thread_count_and_writes_every_output() {
     );
     assert_eq!(csv.lines().count(), 1 + 3 * 8);
     // The learning run is the risk-sweep learner's repeat 0 when the ratios agree.
-    assert_eq!(one.results.learning_run.trace.arms.len(), 200);
+    assert_eq!(
+        one.results.as_ref().unwrap().learning_run.trace.arms.len(),
+        200
+    );
     assert_eq!(one.checks.len(), 6);
 }
 
@@ -450,14 +453,6 @@ fn bad_input_is_a_clear_error() {
             field: "dataset",
             ..
         })
-    ));
-    // Shards are refused, not ignored.
-    let out = tempfile::tempdir().unwrap();
-    let mut o = options(out.path(), 1, false);
-    o.shard = Some(abp_experiment::output::Shard { index: 0, count: 2 });
-    assert!(matches!(
-        abp_experiment::rl::run_rl_sweep(&base, &o, &Silent),
-        Err(ExperimentError::Unsupported { .. })
     ));
 }
 

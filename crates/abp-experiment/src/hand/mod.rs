@@ -79,7 +79,7 @@ pub use predictor::{build_predictor, resimulate};
 pub use repeats::run_hand_repeats;
 pub use sweep::{
     HandManifest, HandOutcome, HandResults, HandTimings, PreparedHand, hand_predictor, hand_setup,
-    prepare_hand, run_hand_sweep,
+    merge_hand, prepare_hand, run_hand_sweep,
 };
 
 use crate::Result;

@@ -117,7 +117,8 @@ impl PolicyFactory {
                 };
                 if predictor.n_actions() != self.n_actions {
                     return Err(ExperimentError::LengthMismatch {
-                        what: "orientations (actions) of the information-gain contact predictor".into(),
+                        what: "orientations (actions) of the information-gain contact predictor"
+                            .into(),
                         expected: self.n_actions,
                         found: predictor.n_actions(),
                     });

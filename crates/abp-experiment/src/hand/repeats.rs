@@ -13,7 +13,7 @@ use crate::evidence::{
     EvidenceOutcome, RepeatPlan, RunEvidence, plan_runs, recordings, write_evidence,
 };
 use crate::observer::SweepObserver;
-use crate::solid::SweepOptions;
+use crate::runner::SweepOptions;
 
 /// Runs the hand sweep `config` over `plan` and writes the evidence report into
 /// `options.out` (each run in `options.out/runs/<recording>-<run seed>/`).
@@ -24,6 +24,11 @@ pub fn run_hand_repeats(
     observer: &dyn SweepObserver,
 ) -> Result<EvidenceOutcome> {
     plan.check()?;
+    if options.shard.is_some() {
+        return Err(crate::ExperimentError::Unsupported {
+            what: "--shard with --recordings or --repeats".into(),
+        });
+    }
     let sources = recordings(&config.dataset, plan.recordings, &options.datasets_root)?;
     // A rebuilt recording is a folder: give its live hand the recipe's simulator,
     // as the built-in source gets by default.
@@ -51,8 +56,14 @@ pub fn run_hand_repeats(
         let outcome = run_hand_sweep(&c, &opts, observer)?;
         let t = &outcome.timings;
         seconds += [t.simulated_s, t.live_s].iter().flatten().sum::<f64>();
+        let results = outcome
+            .results
+            .as_ref()
+            .ok_or_else(|| crate::ExperimentError::Internal {
+                what: "an unsharded hand run without results".into(),
+            })?;
         runs.push(RunEvidence {
-            effects: hand_effects(&outcome.results),
+            effects: hand_effects(results),
             key,
             dir,
             checks: outcome.checks,

@@ -20,14 +20,12 @@ use super::policy::{HandPolicy, PolicyFactory};
 use super::predictor::{build_predictor, resimulate};
 use crate::config::DatasetSource;
 use crate::observer::SweepObserver;
-use crate::output::{
-    OutputDir, RunIdentity, SweepIdentity, claim_output, load_part, read_part, write_part,
-    write_ron,
-};
-use crate::pool::build_pool;
+use crate::output::{OutputDir, RunIdentity, Shard, SweepIdentity};
 use crate::prepare::resolve_dataset;
 use crate::report::Check;
-use crate::solid::SweepOptions;
+use crate::runner::{
+    Finished, PartSpec, RunTimes, Sweep, SweepManifest, SweepOptions, merge_sweep, run_sweep,
+};
 use crate::{ExperimentError, Result};
 use abp_loop::{ActionModel as HandModel, EpisodeLimits};
 
@@ -63,13 +61,65 @@ pub struct HandManifest {
     pub dataset_checksum: String,
     /// Source revision, when known.
     pub git_revision: Option<String>,
+    /// Shard this folder holds (`None`: all parts).
+    #[serde(default)]
+    pub shard: Option<Shard>,
     /// Timings.
     pub timings: HandTimings,
 }
 
 impl SweepIdentity for HandManifest {
     fn identity(&self) -> Result<RunIdentity> {
-        RunIdentity::new(&self.kind, &self.config, &self.dataset_checksum, None)
+        RunIdentity::new(&self.kind, &self.config, &self.dataset_checksum, self.shard)
+    }
+}
+
+/// The part file name (under `parts/`) of a part.
+fn file_name(part: &PartSpec) -> &str {
+    part.file.strip_prefix("parts/").unwrap_or(&part.file)
+}
+
+impl SweepManifest for HandManifest {
+    fn shard(&self) -> Option<Shard> {
+        self.shard
+    }
+
+    fn set_shard(&mut self, shard: Option<Shard>) {
+        self.shard = shard;
+    }
+
+    fn carry_timings(&mut self, previous: &Self) {
+        self.timings = HandTimings {
+            prepare_s: self.timings.prepare_s,
+            ..previous.timings.clone()
+        };
+    }
+
+    fn clear_timings(&mut self) {
+        self.timings = HandTimings {
+            prepare_s: self.timings.prepare_s,
+            predictor_s: self.timings.predictor_s,
+            ..HandTimings::default()
+        };
+    }
+
+    fn part_seconds(&self, _index: usize, part: &PartSpec) -> Option<f64> {
+        self.timings.parts_s.get(file_name(part)).copied()
+    }
+
+    fn record_part(&mut self, _index: usize, part: &PartSpec, seconds: f64) {
+        self.timings
+            .parts_s
+            .insert(file_name(part).to_string(), seconds);
+    }
+
+    fn record_run(&mut self, run: &RunTimes) {
+        if let Some(s) = run.group(HandEnvironmentKind::Simulated.name()) {
+            self.timings.simulated_s = Some(s);
+        }
+        if let Some(s) = run.group(HandEnvironmentKind::Live.name()) {
+            self.timings.live_s = Some(s);
+        }
     }
 }
 
@@ -103,9 +153,9 @@ impl HandResults {
 pub struct HandOutcome {
     /// The output folder.
     pub out: PathBuf,
-    /// All results.
-    pub results: HandResults,
-    /// The checks of the paper's findings.
+    /// All results (`None` when only a shard ran).
+    pub results: Option<HandResults>,
+    /// The checks of the paper's findings (empty when only a shard ran).
     pub checks: Vec<Check>,
     /// Timings (as in the manifest).
     pub timings: HandTimings,
@@ -116,8 +166,6 @@ pub struct HandOutcome {
 /// One part of the sweep: a policy in an environment over some thresholds.
 #[derive(Debug, Clone)]
 struct Job {
-    index: usize,
-    file: String,
     environment: HandEnvironmentKind,
     policy: HandPolicy,
     theta: Vec<f64>,
@@ -126,14 +174,13 @@ struct Job {
 }
 
 impl Job {
-    fn label(&self) -> String {
+    fn label(&self, index: usize) -> String {
         let theta = match self.theta.as_slice() {
             [t] => format!("theta={t}"),
             all => format!("{} thresholds", all.len()),
         };
         format!(
-            "#{} {} {} {theta} ({} trials)",
-            self.index,
+            "#{index} {} {} {theta} ({} trials)",
             self.environment.name(),
             self.policy.name(),
             self.trials
@@ -157,7 +204,7 @@ impl Job {
     }
 }
 
-fn jobs(config: &ResolvedHandSweep, n_objects: usize) -> Vec<Job> {
+fn jobs(config: &ResolvedHandSweep, n_objects: usize) -> Vec<(PartSpec, Job)> {
     let mut jobs = Vec::new();
     for (environment, theta, trials) in [
         (HandEnvironmentKind::Simulated, &config.theta, config.trials),
@@ -169,14 +216,19 @@ fn jobs(config: &ResolvedHandSweep, n_objects: usize) -> Vec<Job> {
     ] {
         for &policy in &config.policies {
             let mut push = |file: String, theta: Vec<f64>| {
-                jobs.push(Job {
-                    index: jobs.len(),
-                    file,
+                let job = Job {
                     environment,
                     policy,
                     theta,
                     trials,
-                });
+                };
+                let spec = PartSpec::new(
+                    format!("parts/{file}"),
+                    job.label(jobs.len()),
+                    job.episodes(),
+                    environment.name(),
+                );
+                jobs.push((spec, job));
             };
             if policy.reads_threshold() {
                 for (j, &t) in theta.iter().enumerate() {
@@ -194,10 +246,6 @@ fn jobs(config: &ResolvedHandSweep, n_objects: usize) -> Vec<Job> {
         }
     }
     jobs
-}
-
-fn part_path(out: &OutputDir, name: &str) -> PathBuf {
-    out.file("parts").join(name)
 }
 
 /// The hand simulator a builtin recipe was built with (`None` for a data set folder).
@@ -301,158 +349,186 @@ pub fn hand_setup(
     }
 }
 
-/// Runs (or resumes) the hand sweep of paper 002 and writes its output folder.
-///
-/// Progress: `observer.planned(1, n)` announces the `n` trials still to run,
-/// `trial_done` fires once per trial, `started` / `skipped` / `finished` once per
-/// part. Shards are not supported.
-pub fn run_hand_sweep(
-    config: &HandSweepConfig,
-    options: &SweepOptions,
-    observer: &dyn SweepObserver,
-) -> Result<HandOutcome> {
-    if options.shard.is_some() {
-        return Err(ExperimentError::Unsupported {
-            what: "--shard for the hand sweep".into(),
-        });
-    }
-    options.check()?;
-    let prepared = prepare_hand(config, &options.datasets_root)?;
-    let resolved = prepared.config.clone();
-    let out = OutputDir::new(&options.out);
-    let mut manifest = HandManifest {
-        kind: "hand".into(),
-        config: resolved.clone(),
-        space: prepared.dataset.space.clone(),
-        dataset_dir: prepared.dir.clone(),
-        dataset_checksum: prepared.checksum.clone(),
-        git_revision: options.git_revision.clone(),
-        timings: HandTimings {
-            prepare_s: prepared.seconds,
-            ..HandTimings::default()
-        },
-    };
-    let pool = build_pool(options.threads)?;
-    let identity = manifest.identity()?;
-    let claim = claim_output(&out, &manifest, options.claim_mode())?;
-    if let Some(previous) = claim.previous.clone() {
-        manifest.timings = HandTimings {
-            prepare_s: prepared.seconds,
-            ..previous.timings
-        };
-    }
-    let parts = out.file("parts");
-    std::fs::create_dir_all(&parts).map_err(crate::error::io_err(&parts))?;
-    write_ron(&out.manifest(), &manifest)?;
+/// The hand sweep on the runner: one part per (environment, policy), and per
+/// threshold for the policies that read it.
+struct HandSweep {
+    prepared: PreparedHand,
+    jobs: Vec<Job>,
+    /// Built by [`Sweep::begin`] for the parts that run.
+    setup: Option<HandSetup>,
+    live: Option<LiveHand>,
+}
 
-    let jobs = jobs(&resolved, prepared.model.n_objects());
-    let done: Vec<bool> = jobs
-        .iter()
-        .map(|j| -> Result<bool> {
-            Ok(options.resume
-                && read_part::<HandBlock>(&part_path(&out, &j.file), &identity)?
-                    .is_some_and(|b| j.done(&b)))
-        })
-        .collect::<Result<_>>()?;
-    let pending: Vec<&Job> = jobs
-        .iter()
-        .zip(&done)
-        .filter(|(_, d)| !**d)
-        .map(|(j, _)| j)
-        .collect();
-    observer.planned(1, pending.iter().map(|j| j.episodes()).sum());
-    for (j, d) in jobs.iter().zip(&done) {
-        if *d {
-            observer.skipped(j.index, &j.label());
-        }
+impl Sweep for HandSweep {
+    const KIND: &'static str = "hand";
+    type Manifest = HandManifest;
+    type Part = HandBlock;
+    type Results = HandResults;
+
+    fn parts(manifest: &HandManifest) -> Vec<PartSpec> {
+        jobs(&manifest.config, manifest.space.n_id())
+            .into_iter()
+            .map(|(spec, _)| spec)
+            .collect()
     }
-    let needs_predictor = pending.iter().any(|j| j.policy == HandPolicy::InfoGain);
-    let predictor = if needs_predictor {
-        let t0 = Instant::now();
-        let p = hand_predictor(&prepared)?;
-        manifest.timings.predictor_s = Some(t0.elapsed().as_secs_f64());
-        Some(p)
-    } else {
-        None
-    };
-    let setup = hand_setup(&prepared, predictor);
-    let live = pending
-        .iter()
-        .any(|j| j.environment == HandEnvironmentKind::Live)
-        .then(|| LiveHand::new(&resolved.live_simulator))
-        .transpose()?;
-    let mut env_seconds: BTreeMap<&'static str, f64> = BTreeMap::new();
-    for job in &pending {
-        let label = job.label();
-        observer.started(job.index, &label);
-        let t0 = Instant::now();
-        let block = pool.install(|| match job.environment {
+
+    fn accepts(&self, index: usize, part: &HandBlock) -> bool {
+        self.jobs.get(index).is_some_and(|j| j.done(part))
+    }
+
+    fn begin(&mut self, pending: &[usize], manifest: &mut HandManifest) -> Result<()> {
+        let pending: Vec<&Job> = pending.iter().filter_map(|&i| self.jobs.get(i)).collect();
+        let predictor = if pending.iter().any(|j| j.policy == HandPolicy::InfoGain) {
+            let t0 = Instant::now();
+            let p = hand_predictor(&self.prepared)?;
+            manifest.timings.predictor_s = Some(t0.elapsed().as_secs_f64());
+            Some(p)
+        } else {
+            None
+        };
+        self.setup = Some(hand_setup(&self.prepared, predictor));
+        self.live = pending
+            .iter()
+            .any(|j| j.environment == HandEnvironmentKind::Live)
+            .then(|| LiveHand::new(&self.prepared.config.live_simulator))
+            .transpose()?;
+        Ok(())
+    }
+
+    fn run_part(
+        &self,
+        index: usize,
+        _done: &[Option<HandBlock>],
+        observer: &dyn SweepObserver,
+    ) -> Result<HandBlock> {
+        let bug = |what: &str| ExperimentError::Internal { what: what.into() };
+        let job = self
+            .jobs
+            .get(index)
+            .ok_or_else(|| bug("a hand part index out of range"))?;
+        let setup = self
+            .setup
+            .as_ref()
+            .ok_or_else(|| bug("a hand part run before the sweep began"))?;
+        match job.environment {
             HandEnvironmentKind::Simulated => run_simulated(
-                &setup,
-                &prepared.split,
+                setup,
+                &self.prepared.split,
                 job.policy,
                 &job.theta,
                 job.trials,
                 observer,
             ),
             HandEnvironmentKind::Live => {
-                let hand = live.as_ref().ok_or_else(|| ExperimentError::Internal {
-                    what: "a live part without a live hand".into(),
-                })?;
+                let hand = self
+                    .live
+                    .as_ref()
+                    .ok_or_else(|| bug("a live part without a live hand"))?;
                 run_live(
-                    &setup,
+                    setup,
                     hand,
                     job.policy,
                     &job.theta,
-                    resolved.live_repeats,
+                    self.prepared.config.live_repeats,
                     observer,
                 )
             }
-        })?;
-        write_part(&part_path(&out, &job.file), &identity, &block)?;
-        let secs = t0.elapsed().as_secs_f64();
-        *env_seconds.entry(job.environment.name()).or_default() += secs;
-        manifest.timings.parts_s.insert(job.file.clone(), secs);
-        write_ron(&out.manifest(), &manifest)?;
-        observer.finished(job.index, &label, secs);
+        }
     }
-    if let Some(&s) = env_seconds.get("simulated") {
-        manifest.timings.simulated_s = Some(s);
-    }
-    if let Some(&s) = env_seconds.get("live") {
-        manifest.timings.live_s = Some(s);
-    }
-    write_ron(&out.manifest(), &manifest)?;
 
-    let results = load_results(&out, &jobs, &resolved, &identity)?;
-    let checks = super::finalize(&out, &manifest, &results)?;
-    drop(claim);
+    fn finalise(
+        out: &OutputDir,
+        manifest: &HandManifest,
+        parts: Vec<HandBlock>,
+        _phases: &mut Vec<(&'static str, f64)>,
+    ) -> Result<Finished<HandResults>> {
+        let jobs: Vec<Job> = jobs(&manifest.config, manifest.space.n_id())
+            .into_iter()
+            .map(|(_, j)| j)
+            .collect();
+        let results = join_parts(&jobs, &manifest.config, parts);
+        let checks = super::finalize(out, manifest, &results)?;
+        Ok(Finished { results, checks })
+    }
+}
+
+/// Runs (or resumes, or runs one shard of) the hand sweep of paper 002 and
+/// writes its output folder.
+///
+/// Progress: `observer.planned(1, n)` announces the `n` trials still to run,
+/// `trial_done` fires once per trial, `started` / `skipped` / `finished` once per
+/// part.
+pub fn run_hand_sweep(
+    config: &HandSweepConfig,
+    options: &SweepOptions,
+    observer: &dyn SweepObserver,
+) -> Result<HandOutcome> {
+    options.check()?;
+    let prepared = prepare_hand(config, &options.datasets_root)?;
+    let manifest = HandManifest {
+        kind: "hand".into(),
+        config: prepared.config.clone(),
+        space: prepared.dataset.space.clone(),
+        dataset_dir: prepared.dir.clone(),
+        dataset_checksum: prepared.checksum.clone(),
+        git_revision: options.git_revision.clone(),
+        shard: options.shard,
+        timings: HandTimings {
+            prepare_s: prepared.seconds,
+            ..HandTimings::default()
+        },
+    };
+    let sweep = HandSweep {
+        jobs: jobs(&prepared.config, prepared.model.n_objects())
+            .into_iter()
+            .map(|(_, j)| j)
+            .collect(),
+        prepared,
+        setup: None,
+        live: None,
+    };
+    let run = run_sweep(sweep, manifest, options, observer, Vec::new())?;
+    let (results, checks) = match run.finished {
+        Some(f) => (Some(f.results), f.checks),
+        None => (None, Vec::new()),
+    };
     Ok(HandOutcome {
         out: options.out.clone(),
-        timings: manifest.timings.clone(),
+        timings: run.manifest.timings,
         results,
         checks,
-        skipped: done.iter().filter(|d| **d).count(),
+        skipped: run.skipped,
     })
 }
 
-/// Reads every part and joins the per-threshold parts into one block per policy.
-fn load_results(
-    out: &OutputDir,
-    jobs: &[Job],
-    config: &ResolvedHandSweep,
-    identity: &RunIdentity,
-) -> Result<HandResults> {
+/// Merges shard folders of one hand sweep into `out` ([`crate::runner::merge_sweep`]).
+pub fn merge_hand(shards: &[PathBuf], out: &Path, force: bool) -> Result<HandOutcome> {
+    let merged = merge_sweep::<HandSweep>(shards, out, force)?;
+    Ok(HandOutcome {
+        out: out.to_path_buf(),
+        timings: merged.manifest.timings,
+        results: Some(merged.finished.results),
+        checks: merged.finished.checks,
+        skipped: 0,
+    })
+}
+
+/// Joins the per-threshold parts into one block per policy and environment.
+fn join_parts(jobs: &[Job], config: &ResolvedHandSweep, parts: Vec<HandBlock>) -> HandResults {
     let mut simulated = Vec::new();
     let mut live = Vec::new();
+    let mut parts: Vec<Option<HandBlock>> = parts.into_iter().map(Some).collect();
     for environment in [HandEnvironmentKind::Simulated, HandEnvironmentKind::Live] {
         for &policy in &config.policies {
             let mut block: Option<HandBlock> = None;
-            for job in jobs
+            for (i, _) in jobs
                 .iter()
-                .filter(|j| j.environment == environment && j.policy == policy)
+                .enumerate()
+                .filter(|(_, j)| j.environment == environment && j.policy == policy)
             {
-                let part: HandBlock = load_part(&part_path(out, &job.file), identity)?;
+                let Some(part) = parts.get_mut(i).and_then(Option::take) else {
+                    continue;
+                };
                 match &mut block {
                     None => block = Some(part),
                     Some(b) => {
@@ -469,5 +545,5 @@ fn load_results(
             }
         }
     }
-    Ok(HandResults { simulated, live })
+    HandResults { simulated, live }
 }

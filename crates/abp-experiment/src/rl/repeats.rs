@@ -11,7 +11,7 @@ use crate::evidence::{
 };
 use crate::observer::SweepObserver;
 use crate::output::{OutputDir, read_ron};
-use crate::solid::SweepOptions;
+use crate::runner::SweepOptions;
 
 /// Runs the RL sweep `config` over `plan` and writes the evidence report into
 /// `options.out` (each run in `options.out/runs/<recording>-<run seed>/`).
@@ -22,6 +22,11 @@ pub fn run_rl_repeats(
     observer: &dyn SweepObserver,
 ) -> Result<EvidenceOutcome> {
     plan.check()?;
+    if options.shard.is_some() {
+        return Err(crate::ExperimentError::Unsupported {
+            what: "--shard with --recordings or --repeats".into(),
+        });
+    }
     let sources = recordings(&config.dataset, plan.recordings, &options.datasets_root)?;
     let mut runs = Vec::new();
     let mut seconds = 0.0;
@@ -46,8 +51,14 @@ pub fn run_rl_repeats(
         .flatten()
         .sum::<f64>();
         let manifest: RlManifest = read_ron(&OutputDir::new(&dir).manifest())?;
+        let results = outcome
+            .results
+            .as_ref()
+            .ok_or_else(|| crate::ExperimentError::Internal {
+                what: "an unsharded RL run without results".into(),
+            })?;
         runs.push(RunEvidence {
-            effects: rl_effects(&manifest.space, &manifest.config, &outcome.results),
+            effects: rl_effects(&manifest.space, &manifest.config, results),
             key,
             dir,
             checks: outcome.checks,
