@@ -13,11 +13,11 @@ use std::path::{Path, PathBuf};
 use abp_data::TapDtype;
 use abp_sim::Recipe;
 
-use crate::config::DatasetSource;
 use crate::evidence_stats::{Interval, LEVEL, RunEffect, pool};
 use crate::output::write_atomic;
 use crate::prepare::builtin_dir;
 use crate::report::{Check, Report};
+use crate::source::DatasetSource;
 use crate::{ExperimentError, Result};
 
 /// How many recordings and run seeds a sweep is judged over.

@@ -23,7 +23,10 @@ mod results;
 pub mod rl;
 pub mod runner;
 pub mod solid;
+mod source;
 mod stats;
+mod steering;
+pub mod sweep_file;
 
 pub use abp_loop::{
     Decision, Environment, EpisodeScratch, Evidence, Step, TapperEnvironment, run_episode,

@@ -22,10 +22,10 @@ use rand::RngExt;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::config::Steering;
 use crate::environment::ReplayEnvironment;
 use crate::likelihood_table::LikelihoodTable;
 use crate::stats::MeanSe;
+use crate::steering::Steering;
 use crate::{ExperimentError, Result};
 
 /// Seed-path key of the per-trial start (initial location and identity).

@@ -10,9 +10,9 @@ use abp_data::{Dataset, Split, TapDtype};
 use abp_model::{HistogramModel, HistogramParams};
 use abp_sim::{Recipe, ReplayIndex};
 
-use crate::config::DatasetSource;
 use crate::likelihood_table::LikelihoodTable;
 use crate::montecarlo::ReplaySetup;
+use crate::source::DatasetSource;
 use crate::{ExperimentError, Result};
 
 /// Folder where builtin datasets are built (`<workspace>/datasets/build/<name>`).

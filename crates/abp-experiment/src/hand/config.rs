@@ -12,7 +12,7 @@ use abp_sim::HandSimParams;
 use serde::{Deserialize, Serialize};
 
 use super::policy::HandPolicy;
-use crate::config::{DatasetSource, SweepFile};
+use crate::source::{DatasetSource, parse_config};
 use crate::{ExperimentError, Result};
 use abp_loop::{ActionModelKind as ObjectModel, check_object_set};
 
@@ -361,13 +361,13 @@ pub fn initial_classes(
 impl HandSweepConfig {
     /// The shipped configuration (`configs/hand.ron`).
     pub fn shipped() -> Result<Self> {
-        match SweepFile::from_ron(SHIPPED, std::path::Path::new("configs/hand.ron"))? {
-            SweepFile::Hand(c) => Ok(c),
-            _ => Err(invalid(
-                "kind",
-                "the shipped hand config is not a `Hand(...)` sweep",
-            )),
+        // The file's one variant: `Hand(...)`, as a sweep file writes it.
+        #[derive(Deserialize)]
+        enum Shipped {
+            Hand(HandSweepConfig),
         }
+        let Shipped::Hand(c) = parse_config(SHIPPED, std::path::Path::new("configs/hand.ron"))?;
+        Ok(c)
     }
 
     /// Applies defaults and checks every value against the data set's class space

@@ -8,12 +8,12 @@ use abp_sim::{Recipe, Simulator};
 use super::checks::hand_effects;
 use super::{HandSweepConfig, run_hand_sweep};
 use crate::Result;
-use crate::config::DatasetSource;
 use crate::evidence::{
     EvidenceOutcome, RepeatPlan, RunEvidence, plan_runs, recordings, write_evidence,
 };
 use crate::observer::SweepObserver;
 use crate::runner::SweepOptions;
+use crate::source::DatasetSource;
 
 /// Runs the hand sweep `config` over `plan` and writes the evidence report into
 /// `options.out` (each run in `options.out/runs/<recording>-<run seed>/`).

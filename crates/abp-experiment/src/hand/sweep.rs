@@ -18,7 +18,6 @@ use super::montecarlo::{
 };
 use super::policy::{HandPolicy, PolicyFactory};
 use super::predictor::{build_predictor, resimulate};
-use crate::config::DatasetSource;
 use crate::observer::SweepObserver;
 use crate::output::{OutputDir, RunIdentity, Shard, SweepIdentity};
 use crate::prepare::resolve_dataset;
@@ -26,6 +25,7 @@ use crate::report::Check;
 use crate::runner::{
     Finished, PartSpec, RunTimes, Sweep, SweepManifest, SweepOptions, merge_sweep, run_sweep,
 };
+use crate::source::DatasetSource;
 use crate::{ExperimentError, Result};
 use abp_loop::{ActionModel as HandModel, EpisodeLimits};
 

@@ -11,9 +11,9 @@ use abp_core::derive_seed;
 use serde::{Deserialize, Serialize};
 
 use super::arms::ArmSet;
-use crate::config::Steering;
 use crate::montecarlo::{MonteCarloParams, OutcomeStats, ReplaySetup, run_steering_observed};
 use crate::observer::SweepObserver;
+use crate::steering::Steering;
 use crate::{MeanSe, Result};
 
 /// Seed-path key of the brute-force streams (kept apart from the learning streams,

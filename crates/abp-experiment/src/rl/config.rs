@@ -11,7 +11,7 @@ use abp_model::HistogramParams;
 use serde::{Deserialize, Serialize};
 
 use super::arms::ArmSet;
-use crate::config::{DatasetSource, SweepFile};
+use crate::source::{DatasetSource, paper_thresholds, parse_config};
 use crate::{ExperimentError, Result};
 
 /// The shipped configuration (`crates/abp-experiment/configs/rl.ron`).
@@ -19,7 +19,7 @@ const SHIPPED: &str = include_str!("../../configs/rl.ron");
 
 /// The 13 thresholds of paper 001 (Fig. 5): `0, 0.1, ..., 0.9, 0.95, 0.99, 0.999`.
 pub fn rl_thresholds() -> Vec<f64> {
-    let mut t = crate::config::paper_thresholds();
+    let mut t = paper_thresholds();
     t.push(0.999);
     t
 }
@@ -407,13 +407,13 @@ fn check_learners(field: &'static str, learners: &[LearnerSpec], arms: &ArmSet) 
 impl RlSweepConfig {
     /// The shipped configuration (`configs/rl.ron`, embedded).
     pub fn shipped() -> Result<Self> {
-        match SweepFile::from_ron(SHIPPED, std::path::Path::new("configs/rl.ron"))? {
-            SweepFile::Rl(c) => Ok(c),
-            other => Err(ExperimentError::ConfigParse {
-                file: "configs/rl.ron".into(),
-                reason: format!("expected an Rl(...) sweep, found {other:?}"),
-            }),
+        // The file's one variant: `Rl(...)`, as a sweep file writes it.
+        #[derive(Deserialize)]
+        enum Shipped {
+            Rl(RlSweepConfig),
         }
+        let Shipped::Rl(c) = parse_config(SHIPPED, std::path::Path::new("configs/rl.ron"))?;
+        Ok(c)
     }
 
     /// Applies defaults for `space` and checks every value.
@@ -582,20 +582,5 @@ mod tests {
     fn even_ratios_exclude_zero_and_end_at_max() {
         let v = RiskRatios::Even { count: 4, max: 0.4 }.values();
         assert_eq!(v, vec![0.1, 0.2, 0.30000000000000004, 0.4]);
-    }
-
-    #[test]
-    fn ron_forms_of_learners_and_ratios() {
-        let text = "Rl(risk_sweep: (ratios: List([0.1, 0.3]), learner: GridGpUcb(exploration: 1.0)), \
-                    comparison: (learners: [OptimisticGreedy(), Ucb1(reward_scale: 2.0)]), \
-                    fixation: Points([4.0, 8.0]))";
-        let SweepFile::Rl(c) = SweepFile::from_ron(text, std::path::Path::new("t.ron")).unwrap()
-        else {
-            panic!("not an Rl sweep");
-        };
-        assert_eq!(c.risk_sweep.ratios, RiskRatios::List(vec![0.1, 0.3]));
-        assert_eq!(c.comparison.learners.len(), 2);
-        assert_eq!(c.fixation, FixationSet::Points(vec![4.0, 8.0]));
-        assert!(SweepFile::from_ron("Rl(alpha: 1.0)", std::path::Path::new("t.ron")).is_err());
     }
 }

@@ -65,7 +65,7 @@ fn theta_loc_chain(results: &[SteeringResult]) -> Vec<(f64, &OutcomeStats)> {
         .iter()
         .filter(|r| {
             r.steering.sigma() == 0.0
-                && matches!(r.steering, crate::config::Steering::Fixation { .. })
+                && matches!(r.steering, crate::steering::Steering::Fixation { .. })
         })
         .filter_map(|r| at(r, THETA).map(|s| (r.steering.theta_loc(), s)))
         .collect();
@@ -407,7 +407,8 @@ mod tests {
 
     use super::*;
     use crate::MeanSe;
-    use crate::config::{Steering, paper_thresholds};
+    use crate::source::paper_thresholds;
+    use crate::steering::Steering;
 
     /// A SE of `se` and a mean of `mean` from two values.
     fn stat(mean: f64, se: f64) -> MeanSe {

@@ -3,10 +3,11 @@
 use abp_core::ClassSpace;
 
 use crate::Result;
-use crate::config::{ResolvedSolidSweep, Steering};
 use crate::figures::{HeatMap, Panel, Series, draw_heatmaps, draw_panels, steering_colour};
 use crate::montecarlo::SteeringResult;
 use crate::output::OutputDir;
+use crate::solid::config::ResolvedSolidSweep;
+use crate::steering::Steering;
 
 /// A statistic of a result at a threshold index: `(mean, standard error)`.
 type Measure = Box<dyn Fn(&SteeringResult, usize) -> (f64, f64)>;

@@ -3,6 +3,7 @@
 //! identity threshold, by Monte Carlo over the replay virtual environment.
 
 mod checks;
+pub(crate) mod config;
 mod figures;
 mod paper;
 mod repeats;
@@ -17,7 +18,6 @@ use abp_core::ClassSpace;
 use serde::{Deserialize, Serialize};
 
 use crate::Result;
-use crate::config::{ResolvedSolidSweep, SolidSweepConfig, Steering};
 use crate::held_out_rows;
 use crate::montecarlo::{MonteCarloParams, ReplaySetup, SteeringResult, run_steering_observed};
 use crate::observer::SweepObserver;
@@ -26,6 +26,8 @@ use crate::prepare::{prepare_replay, resolve_dataset};
 use crate::report::{Check, Report};
 use crate::results::{per_location_csv, results_csv};
 use crate::runner::{Finished, PartSpec, RunTimes, Sweep, SweepManifest, merge_sweep, run_sweep};
+use crate::solid::config::{ResolvedSolidSweep, SolidSweepConfig};
+use crate::steering::Steering;
 
 pub use crate::runner::SweepOptions;
 

@@ -255,8 +255,8 @@ mod tests {
     use abp_core::{Identity, LocationAxis};
 
     use super::*;
-    use crate::config::Steering;
     use crate::stats::MeanSe;
+    use crate::steering::Steering;
 
     fn stats(taps: f64, errors: [f64; 3]) -> OutcomeStats {
         let one = |v: f64| {

@@ -5,12 +5,12 @@
 
 use super::checks::solid_effects;
 use super::{SolidManifest, SweepOptions, paper, run_solid_sweep};
-use crate::config::SolidSweepConfig;
 use crate::evidence::{
     EvidenceOutcome, RepeatPlan, RunEvidence, plan_runs, recordings, write_evidence,
 };
 use crate::observer::SweepObserver;
 use crate::output::{OutputDir, read_ron};
+use crate::solid::config::SolidSweepConfig;
 use crate::{ExperimentError, Result};
 
 /// Runs the SOLID sweep `config` over `plan` (recordings x run seeds) and writes
