@@ -22,10 +22,10 @@ use rand::RngExt;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::config::Steering;
 use crate::environment::ReplayEnvironment;
 use crate::likelihood_table::LikelihoodTable;
 use crate::stats::MeanSe;
+use crate::steering::Steering;
 use crate::{ExperimentError, Result};
 
 /// Seed-path key of the per-trial start (initial location and identity).
@@ -59,9 +59,8 @@ impl ReplaySetup {
         let mut builder = ContactPredictor::builder(1, n)?;
         for (c, list) in by_class.iter().enumerate() {
             if list.is_empty() {
-                return Err(ExperimentError::MissingClasses {
-                    dataset: "training split".into(),
-                    split: "train",
+                return Err(ExperimentError::ClassesWithoutContacts {
+                    what: "the training split given to the information-gain predictor".into(),
                     count: 1,
                     example: format!("joint class {c}"),
                 });
@@ -192,7 +191,7 @@ pub fn build_policy(
         )?),
         Steering::InfoGain => {
             let Some(predictor) = &setup.predictor else {
-                return Err(ExperimentError::Unsupported {
+                return Err(ExperimentError::Internal {
                     what: "information-gain steering without a contact predictor".into(),
                 });
             };
@@ -246,11 +245,9 @@ pub fn run_steering_observed(
                 )
             },
             |(policy, env, scratch), trial| {
-                let policy = policy
-                    .as_mut()
-                    .ok_or_else(|| ExperimentError::Unsupported {
-                        what: "a policy that fails to build on a worker".into(),
-                    })?;
+                let policy = policy.as_mut().ok_or_else(|| ExperimentError::Internal {
+                    what: "a policy that fails to build on a worker".into(),
+                })?;
                 let (start_location, identity) = trial_start(space, params.seed, trial);
                 env.start(
                     identity,
