@@ -9,7 +9,6 @@ pub mod evidence_stats;
 pub mod explore;
 pub mod figures;
 pub mod hand;
-mod held_out;
 pub mod import;
 mod likelihood_table;
 pub mod limits;
@@ -31,9 +30,9 @@ pub mod sweep_file;
 pub use abp_loop::{
     Decision, Environment, EpisodeScratch, Evidence, Step, TapperEnvironment, run_episode,
 };
+pub use abp_model::held_out_rows;
 pub use environment::ReplayEnvironment;
 pub use error::{ExperimentError, Result};
-pub use held_out::held_out_rows;
 pub use likelihood_table::LikelihoodTable;
 pub use observer::{Silent, SweepObserver};
 pub use prepare::{Prepared, builtin_dir, prepare_replay, resolve_dataset};

@@ -45,33 +45,11 @@ pub struct ReplaySetup {
 }
 
 impl ReplaySetup {
-    /// Adds a contact predictor for information gain: `k` log-likelihood rows per
-    /// joint class, taken from `rows` (one row per contact of `labels`, e.g. the
-    /// training split scored by the model), spread over each class's contacts.
-    pub fn with_predictor(
-        mut self,
-        rows: &abp_model::LikelihoodMatrix,
-        labels: &abp_core::ContactSet,
-        k: usize,
-    ) -> Result<Self> {
-        let by_class = labels.indices_by_class(&self.space);
-        let n = self.space.len();
-        let mut builder = ContactPredictor::builder(1, n)?;
-        for (c, list) in by_class.iter().enumerate() {
-            if list.is_empty() {
-                return Err(ExperimentError::ClassesWithoutContacts {
-                    what: "the training split given to the information-gain predictor".into(),
-                    count: 1,
-                    example: format!("joint class {c}"),
-                });
-            }
-            for j in 0..k.min(list.len()) {
-                let t = list[j * list.len() / k.min(list.len())];
-                builder.push_log_row(0, c, rows.row(t))?;
-            }
-        }
-        self.predictor = Some(builder.build()?);
-        Ok(self)
+    /// Adds the contact predictor of the information-gain policies (built by
+    /// [`abp_loop::tapper_predictor`], the one construction the online sessions use too).
+    pub fn with_predictor(mut self, predictor: ContactPredictor) -> Self {
+        self.predictor = Some(predictor);
+        self
     }
 }
 

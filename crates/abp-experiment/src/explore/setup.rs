@@ -82,7 +82,7 @@ fn argmax(row: &[f64]) -> usize {
 }
 
 pub(super) fn prepare(config: &ExploreConfig, dir: &Path) -> Result<Setup> {
-    let params = config.model.check()?;
+    config.model.check()?;
     let dataset = Dataset::read(dir)?;
     let space = dataset.space.clone();
     let dataset = match config.split {
@@ -160,32 +160,18 @@ pub(super) fn prepare(config: &ExploreConfig, dir: &Path) -> Result<Setup> {
         &config.model,
         ActionModelKind::PerOrientation,
     )?;
-    // Held-out rows of the training split (never the test split).
-    let held = crate::held_out_rows(&space, &dataset.train, &params)?;
-    let held_out = held.is_some();
-    let in_sample;
-    let train_rows: Vec<&[f64]> = match &held {
-        Some(m) => (0..dataset.train.len())
-            .map(|t| {
-                let a = space.loc_of(dataset.train.classes()[t]);
-                &m.row(t)[a * n_id..(a + 1) * n_id]
-            })
-            .collect(),
-        None => {
-            in_sample = model.object_rows(&dataset.train)?;
-            (0..dataset.train.len()).map(|t| in_sample.row(t)).collect()
-        }
-    };
-    let mut builder = ContactPredictor::builder(n_act, n_id)?;
+    // Held-out rows of the training split (never the test split): the predictor is the
+    // one the online action sessions build; its rows also give each action's held-out
+    // single-contact accuracy.
+    let predictor = abp_loop::action_predictor(&model, &dataset.train)?;
+    let (rows, held_out) = abp_loop::training_rows(model.histograms(), &dataset.train)?;
     let mut train_hits = vec![(0usize, 0usize); n_act];
-    for (t, row) in train_rows.iter().enumerate() {
-        let c = dataset.train.classes()[t];
+    for (t, &c) in dataset.train.classes().iter().enumerate() {
         let (a, i) = (space.loc_of(c), space.id_of(c));
-        builder.push_log_row(a, i, row)?;
+        let row = &rows.row(t)[a * n_id..(a + 1) * n_id];
         train_hits[a].1 += 1;
         train_hits[a].0 += usize::from(argmax(row) == i);
     }
-    let predictor = builder.build()?;
     let (candidates, candidates_by_rule) = match config.robust_candidates {
         Some(0) => return Err(invalid("robust_candidates", "must be at least 1")),
         Some(k) => (k.min(n_act), false),

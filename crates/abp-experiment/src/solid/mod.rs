@@ -18,7 +18,6 @@ use abp_core::ClassSpace;
 use serde::{Deserialize, Serialize};
 
 use crate::Result;
-use crate::held_out_rows;
 use crate::montecarlo::{MonteCarloParams, ReplaySetup, SteeringResult, run_steering_observed};
 use crate::observer::SweepObserver;
 use crate::output::{OutputDir, RunIdentity, Shard, SweepIdentity, write_atomic};
@@ -204,22 +203,13 @@ pub fn run_solid_sweep(
     let resolved = config.resolve(&prepared.setup.space)?;
     if resolved.steering.contains(&Steering::InfoGain) {
         // Held-out rows (two folds of the training split), or in-sample rows when a
-        // class has a single training contact.
-        let params = prepared.model.params();
-        let rows = match held_out_rows(&prepared.setup.space, &prepared.dataset.train, params)? {
-            Some(rows) => rows,
-            None => {
-                tracing::warn!(
-                    "a class has one training contact: the information-gain predictor uses in-sample rows"
-                );
-                prepared.model.likelihood_matrix(&prepared.dataset.train)?
-            }
-        };
-        prepared.setup =
-            prepared
-                .setup
-                .clone()
-                .with_predictor(&rows, &prepared.dataset.train, 2)?;
+        // class has a single training contact; two rows per joint class.
+        let predictor = abp_loop::tapper_predictor(
+            &prepared.model,
+            &prepared.dataset.train,
+            abp_loop::TAPPER_PREDICTOR_ROWS,
+        )?;
+        prepared.setup = prepared.setup.clone().with_predictor(predictor);
     }
     let manifest = SolidManifest {
         kind: "solid".into(),
