@@ -1,15 +1,15 @@
 #!/usr/bin/env python3
 """Vectorised numpy reference of the SOLID sweep (paper 000 Secs. III-IV).
 
-The way a researcher writes it in numpy: the histogram model of Eq. (1) trained
-with array operations, the likelihoods of Eq. (2) of every test tap as one
+The way a researcher writes it in numpy: the histogram model of [P000 Eq. 1] trained
+with array operations, the likelihoods of [P000 Eq. 2] of every test tap as one
 matrix product, and a Monte Carlo that is vectorised over all trials at once,
 one pass per steering configuration serving every identity threshold (the
 trajectory up to the first crossing of a threshold does not depend on it).
 
 Same method as abp's replay Monte Carlo (uniform starts, a recorded test tap
 of the current class per contact, fixation point moves gated by theta_loc,
-Eq. (10) shift with a uniform fill, up to `max_contacts` contacts), with numpy's
+[P000 Eq. 10] shift with a uniform fill, up to `max_contacts` contacts), with numpy's
 own random streams, so its numbers agree with abp's within their standard
 errors, not bit for bit.
 
@@ -68,7 +68,7 @@ def joint_classes(labels, classes, n_id):
 
 
 def train(taps, cls, n_classes, bins, eps):
-    """log P(b | c_n, k) of Eq. (1) as a [channels * bins, classes] table, and the bin edges."""
+    """log P(b | c_n, k) of [P000 Eq. 1] as a [channels * bins, classes] table, and the bin edges."""
     _, samples, channels = taps.shape
     flat = taps.reshape(-1, channels).astype(np.float64)
     lo, hi = flat.min(0), flat.max(0)
@@ -90,7 +90,7 @@ def bin_of(taps, lo, scale, bins):
 
 
 def likelihood_rows(taps, log_table, lo, scale, bins):
-    """Eq. (2) for every test tap (one matrix product), then exp(ll - max) in float32."""
+    """[P000 Eq. 2] for every test tap (one matrix product), then exp(ll - max) in float32."""
     n_taps, samples, channels = taps.shape
     b = bin_of(taps, lo, scale, bins)
     key = (np.arange(n_taps)[:, None, None] * channels + np.arange(channels)) * bins + b
@@ -157,7 +157,7 @@ def run_steering(lik, by_class, counts, classes, n_id, values, fixation, theta_l
         active, b, loc_marg = active[keep], b[keep], loc_marg[keep]
         if len(active) == 0:
             break
-        # Move decision (Eq. 8) and fixation move (Eq. 9), clamped by the workspace.
+        # Move decision [P000 Eq. 8] and fixation move [P000 Eq. 9], clamped by the workspace.
         if theta_loc < 1.0:
             moving = loc_marg.max(1) > theta_loc
             if moving.any():
@@ -167,7 +167,7 @@ def run_steering(lik, by_class, counts, classes, n_id, values, fixation, theta_l
                 delta = reach - coords[m]
                 coords[m] = reach
                 loc[m] = reach @ strides
-                # Eq. (10): P'(x) = P(x - delta), uniform 1/N where x - delta is off the grid.
+                # [P000 Eq. 10]: P'(x) = P(x - delta), uniform 1/N where x - delta is off the grid.
                 src = loc_coords[None, :, :] - delta[:, None, :]
                 inside = ((src >= 0) & (src <= top)).all(2)
                 src_flat = np.where(inside, src @ strides, 0)

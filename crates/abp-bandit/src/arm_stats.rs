@@ -1,8 +1,8 @@
-//! Per-arm pull counts and running reward means: the incremental update of paper 001, Eq. (10).
+//! Per-arm pull counts and running reward means: the incremental update of [P001 Eq. 10].
 
 use crate::{BanditError, Result};
 
-/// One step of the incremental mean, paper 001 Eq. (10): `Q + (r - Q) / (n + 1)`.
+/// One step of the incremental mean, [P001 Eq. 10]: `Q + (r - Q) / (n + 1)`.
 ///
 /// `q` is the current estimate, `n` the number of rewards already averaged into it and
 /// `reward` the new one. With `n = 0` the result is `reward` whatever `q` was, so an
@@ -12,7 +12,7 @@ pub fn incremental_mean(q: f64, n: u64, reward: f64) -> f64 {
     q + (reward - q) / (n as f64 + 1.0)
 }
 
-/// Pull counts, running means (paper 001 Eq. 10) and sums of squared deviations (Welford) of every arm.
+/// Pull counts, running means [P001 Eq. 10] and sums of squared deviations (Welford) of every arm.
 ///
 /// Stored as one slice per statistic so learners can hand out `&[f64]` / `&[u64]` views.
 /// Before an arm's first pull its mean is the initial value given to [`ArmStats::new`].
@@ -46,7 +46,7 @@ impl ArmStats {
         self.counts.len()
     }
 
-    /// Record `reward` for `arm`: Eq. (10) for the mean, Welford's update for the squared deviations.
+    /// Record `reward` for `arm`: [P001 Eq. 10] for the mean, Welford's update for the squared deviations.
     ///
     /// Returns the arm's new mean.
     ///

@@ -1,4 +1,4 @@
-//! `EpsilonGreedy`: greedy on running means (paper 001 Eq. 10), exploring a uniformly random arm
+//! `EpsilonGreedy`: greedy on running means [P001 Eq. 10], exploring a uniformly random arm
 //! with probability epsilon.
 
 use rand::{Rng, RngExt};
@@ -45,7 +45,7 @@ impl EpsilonGreedyParams {
     }
 }
 
-/// Epsilon-greedy learner (Sutton & Barto ch. 2) with the incremental means of paper 001 Eq. (10).
+/// Epsilon-greedy learner (Sutton & Barto ch. 2) with the incremental means of [P001 Eq. 10].
 ///
 /// Each `select` draws one uniform number; below `epsilon` it returns a uniformly random arm,
 /// otherwise an arm of maximal estimate (ties broken by the rng).

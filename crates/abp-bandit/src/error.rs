@@ -1,6 +1,6 @@
 //! The error type of `abp-bandit`.
 
-/// Errors raised by bandit learners, their parameters, arm grids and the reward of paper 001 Eq. (9).
+/// Errors raised by bandit learners, their parameters, arm grids and the reward of [P001 Eq. 9].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum BanditError {
@@ -66,7 +66,7 @@ pub enum BanditError {
         /// The valid range, in words (e.g. `"finite and > 0"`).
         expected: &'static str,
     },
-    /// Both risk coefficients of paper 001 Eq. (9) are zero, so every outcome has the same reward.
+    /// Both risk coefficients of [P001 Eq. 9] are zero, so every outcome has the same reward.
     #[error("risk coefficients alpha and beta are both zero: the reward carries no information")]
     DegenerateRisk,
 }

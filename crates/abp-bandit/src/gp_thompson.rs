@@ -10,7 +10,7 @@ use crate::normal::standard_normal_pair;
 use crate::param_check::{finite, non_negative, positive};
 use crate::{ArmGrid, ArmStats, Learner, Result, Valid};
 
-/// Parameters of [`GridGpThompson`]. All values are in reward units (paper 001, Eq. 9) or grid
+/// Parameters of [`GridGpThompson`]. All values are in reward units [P001 Eq. 9] or grid
 /// cells; the kernel fields mean what they mean in [`GridGpUcbParams`](crate::GridGpUcbParams).
 ///
 /// | Name | Default | Purpose | Range |

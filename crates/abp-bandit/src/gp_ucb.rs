@@ -9,7 +9,7 @@ use crate::grid_prior::{GridKernel, design_mask};
 use crate::param_check::{finite, non_negative, positive};
 use crate::{ArmGrid, BanditError, Learner, Result, Valid};
 
-/// Parameters of [`GridGpUcb`]. All values are in reward units (Eq. 9) or grid cells.
+/// Parameters of [`GridGpUcb`]. All values are in reward units [P001 Eq. 9] or grid cells.
 ///
 /// | Name | Default | Purpose | Range |
 /// |---|---|---|---|
@@ -68,7 +68,7 @@ impl GridGpUcbParams {
     /// The same parameters for rewards `factor` times larger: multiplies `prior_mean`,
     /// `offset_std`, `signal_std` and `noise_std` (the fields in reward units) by `factor`.
     ///
-    /// Use it when `alpha` and `beta` of Eq. (9) are both scaled: the defaults are for
+    /// Use it when `alpha` and `beta` of [P001 Eq. 9] are both scaled: the defaults are for
     /// `beta = 1`, so `GridGpUcbParams::default().scaled(beta)` keeps the learner's behaviour.
     /// A negative or non-finite `factor` is caught by [`GridGpUcbParams::check`].
     #[must_use]

@@ -1,4 +1,4 @@
-//! `OptimisticGreedy`: the learner of paper 001 (Sec. II-A, Eq. 10): greedy on running means
+//! `OptimisticGreedy`: the learner of paper 001 (Sec. II-A, [P001 Eq. 10]): greedy on running means
 //! started at an optimistic value.
 
 use rand::Rng;
@@ -39,7 +39,7 @@ impl OptimisticGreedyParams {
     }
 }
 
-/// Greedy learner with optimistic initial values and incremental means, paper 001 Eq. (10).
+/// Greedy learner with optimistic initial values and incremental means, [P001 Eq. 10].
 ///
 /// `select` returns an arm of maximal `Q_a` (ties broken uniformly by the rng); `update` applies
 /// `Q_a <- Q_a + (r - Q_a) / (n_a + 1)`. With `initial_value` above every reward, every arm is

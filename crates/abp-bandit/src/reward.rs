@@ -1,11 +1,11 @@
-//! `RiskReward`: the reward of one perceptual decision as a negative linear Bayes risk (paper 001, Eq. 9).
+//! `RiskReward`: the reward of one perceptual decision as a negative linear Bayes risk [P001 Eq. 9].
 
 use serde::{Deserialize, Serialize};
 
 use crate::param_check::non_negative;
 use crate::{BanditError, Result, Valid};
 
-/// Reward of a decision as minus a linear Bayes risk, paper 001 Eq. (9): `r = -alpha * T - beta * e`.
+/// Reward of a decision as minus a linear Bayes risk, [P001 Eq. 9]: `r = -alpha * T - beta * e`.
 ///
 /// `T` is the decision time (number of contacts/taps until the belief threshold was crossed)
 /// and `e` the decision error (in paper 001 the absolute error `|w_id - w_test|` of the rod
@@ -21,9 +21,9 @@ use crate::{BanditError, Result, Valid};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RiskReward {
-    /// Cost per contact of decision time, `alpha` in Eq. (9).
+    /// Cost per contact of decision time, `alpha` in [P001 Eq. 9].
     pub alpha: f64,
-    /// Cost per unit of decision error, `beta` in Eq. (9).
+    /// Cost per unit of decision error, `beta` in [P001 Eq. 9].
     pub beta: f64,
 }
 
@@ -50,7 +50,7 @@ impl RiskReward {
         Ok(Valid::new_checked(*self))
     }
 
-    /// Eq. (9): `-alpha * contacts - beta * error`.
+    /// [P001 Eq. 9]: `-alpha * contacts - beta * error`.
     ///
     /// `contacts` is the decision time `T` (taps), `error` the decision error `e` (e.g. mm).
     /// Pure arithmetic: NaN or infinite inputs give a non-finite reward, which every

@@ -25,7 +25,7 @@ use crate::{
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
 pub enum LearnerSpec {
-    /// [`OptimisticGreedy`], the learner of paper 001 (Eq. 10).
+    /// [`OptimisticGreedy`], the learner of paper 001 [P001 Eq. 10].
     OptimisticGreedy(OptimisticGreedyParams),
     /// [`EpsilonGreedy`].
     EpsilonGreedy(EpsilonGreedyParams),

@@ -45,7 +45,7 @@ impl Default for NoiseModel {
 /// | `prior_std` | 10.0 | prior standard deviation `tau0` of every arm's mean reward; large = vague | finite, `> 0` |
 /// | `noise` | `Pooled { prior_std: 1.0, prior_weight: 2.0 }` | reward noise: `Known { std }` or pooled estimate | stds and weight finite, `> 0` |
 ///
-/// Defaults suit paper 001's reward units (Eq. 9 with `alpha = 0.2`, `beta = 1`: means in about
+/// Defaults suit paper 001's reward units ([P001 Eq. 9] with `alpha = 0.2`, `beta = 1`: means in about
 /// `[-8, 0]`, noise about 1). With `prior_mean` above every reward the prior is optimistic and
 /// arms never pulled are sampled high, like [`OptimisticGreedy`](crate::OptimisticGreedy).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -15,7 +15,7 @@ use crate::{ArmStats, Learner, Result, Valid};
 /// | `exploration` | 1.0 | multiplier `c` of the confidence width (1 is textbook UCB1, 0 is greedy) | finite, `>= 0` |
 /// | `reward_scale` | 1.0 | spread `s` of the rewards, e.g. `max - min` of achievable rewards | finite, `> 0` |
 ///
-/// UCB1's bound assumes rewards in `[0, 1]`; paper 001's rewards (Eq. 9) span several reward
+/// UCB1's bound assumes rewards in `[0, 1]`; paper 001's rewards [P001 Eq. 9] span several reward
 /// units (about `alpha * 20 + beta * 4` for 1-20 contacts and 0-4 mm errors), so set
 /// `reward_scale` to that span, or to a few noise standard deviations when the noise is
 /// much smaller than the span.
@@ -51,7 +51,7 @@ impl Ucb1Params {
 }
 
 /// UCB1: pull every arm once (in random order), then the arm maximising
-/// `Q_a + c * s * sqrt(2 ln t / n_a)`, with `Q_a` the running mean (paper 001 Eq. 10),
+/// `Q_a + c * s * sqrt(2 ln t / n_a)`, with `Q_a` the running mean [P001 Eq. 10],
 /// `t` the total pulls and `n_a` the arm's pulls.
 ///
 /// `estimates()` are the running means (0 for arms never pulled). `select` is allocation-free.

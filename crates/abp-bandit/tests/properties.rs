@@ -1,4 +1,4 @@
-//! Property tests of the promises the bandit math makes (paper 001 Eq. 10 and the learners).
+//! Property tests of the promises the bandit math makes ([P001 Eq. 10] and the learners).
 
 use abp_bandit::{
     ArmGrid, ArmStats, GridGpUcb, GridGpUcbParams, Learner, OptimisticGreedy,
@@ -13,7 +13,7 @@ fn rel_close(a: f64, b: f64, tol: f64) -> bool {
 }
 
 proptest! {
-    /// Eq. (10) applied reward by reward equals the batch mean, whatever the initial value.
+    /// [P001 Eq. 10] applied reward by reward equals the batch mean, whatever the initial value.
     #[test]
     fn incremental_mean_is_batch_mean(
         rewards in prop::collection::vec(-1e3_f64..1e3, 1..300),

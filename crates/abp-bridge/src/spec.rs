@@ -25,17 +25,17 @@ use crate::{BridgeError, Result, Served};
 pub enum PolicyKind {
     /// Location-steered: never move ([P000 Fig. 1A]).
     Passive,
-    /// Location-steered: fixation point ([P000 Eq. 9]) gated by `theta_loc` ([P000 Eq. 8]).
+    /// Location-steered: fixation point [P000 Eq. 9] gated by `theta_loc` [P000 Eq. 8].
     Fixation,
     /// Location-steered: fixation point with relocation noise `sigma` ([P000 Sec. V-C]).
     FixationNoise,
     /// Action-chosen: uniformly random actions after the initial exploration ([P002 Sec. 3]).
     Random,
-    /// Action-chosen: intrinsic motivation ([P002 Eq. 8]).
+    /// Action-chosen: intrinsic motivation [P002 Eq. 8].
     Intrinsic,
     /// Location-steered: information gain over moves, the move whose predicted next
     /// contact leaves the least identity entropy, each candidate's belief shifted by it
-    /// ([P000 Eq. 10]); predictor from held-out training rows.
+    /// [P000 Eq. 10]; predictor from held-out training rows.
     InfoGain,
     /// Action-chosen: information gain over actions (the action whose predicted next
     /// contact leaves the least object entropy; [P002 Eq. 3] rows held out of training).
@@ -91,9 +91,9 @@ impl PolicyKind {
 /// | Name | Default | Meaning | Range |
 /// |---|---|---|---|
 /// | `policy` | — | see [`PolicyKind`] | `passive`, `fixation`, `fixation_noise`, `random`, `intrinsic`, `info_gain`, `info_gain_actions` |
-/// | `theta_id` | — | identity thresholds ([P000 Eq. 7]); one session decides them all | ascending, each in (0, 1) |
-/// | `theta_loc` | `0` | location threshold of the fixation and `info_gain` policies ([P000 Eq. 8]) | `[0, 1]` |
-/// | `fixation` | the grid centre | fixation point, physical units per axis ([P000 Eq. 9]) | inside the grid |
+/// | `theta_id` | — | identity thresholds [P000 Eq. 7]; one session decides them all | ascending, each in (0, 1) |
+/// | `theta_loc` | `0` | location threshold of the fixation and `info_gain` policies [P000 Eq. 8] | `[0, 1]` |
+/// | `fixation` | the grid centre | fixation point, physical units per axis [P000 Eq. 9] | inside the grid |
 /// | `sigma` | — (required by `fixation_noise`) | relocation noise, class units per axis (one value = every axis) | `>= 0` |
 /// | `initial` | `[]` | action policies: actions of the first contacts | distinct, `< n_actions` |
 /// | `stride` | `2` (the SOLID sweep's) | `info_gain`: candidate targets every `stride`-th class per axis (one value = every axis), plus staying | `>= 1` |

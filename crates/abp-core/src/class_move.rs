@@ -1,8 +1,8 @@
 //! Integer moves on the location grid: one signed class delta per axis.
 //!
-//! A policy proposes a [`ClassMove`] (Eq. 9 of paper 000 in class units), a
+//! A policy proposes a [`ClassMove`] ([P000 Eq. 9] in class units), a
 //! backend executes it (possibly clamped), and the belief is shifted by the
-//! move actually executed (Eq. 10).
+//! move actually executed [P000 Eq. 10].
 
 use serde::{Deserialize, Serialize};
 

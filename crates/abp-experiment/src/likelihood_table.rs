@@ -1,8 +1,8 @@
 //! Precomputed per-contact likelihood rows for the replay fast path.
 //!
 //! Row `t` holds `exp(log P(z_t | c_n) - max_n log P(z_t | c_n))` for every joint
-//! class: the likelihood of Eq. (2) of paper 000 up to a per-row constant, which
-//! cancels in the normalisation of Eq. (3). Exponentiating once per recorded
+//! class: the likelihood of [P000 Eq. 2] up to a per-row constant, which
+//! cancels in the normalisation of [P000 Eq. 3]. Exponentiating once per recorded
 //! contact instead of once per use makes each Bayes update a multiply-add.
 
 use abp_filter::{CheckedRow, LikelihoodRows};

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 /// How the sensor is steered in one configuration of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Steering {
-    /// Fixation point (Eq. 9) gated by `theta_loc` (Eq. 8), with relocation noise `sigma` (class units).
+    /// Fixation point [P000 Eq. 9] gated by `theta_loc` [P000 Eq. 8], with relocation noise `sigma` (class units).
     Fixation {
         /// Location threshold (1 = passive, 0 = fully active).
         theta_loc: f64,

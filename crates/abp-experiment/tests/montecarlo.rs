@@ -104,7 +104,7 @@ fn decision_time_grows_with_threshold_and_active_beats_passive() {
     let taps: Vec<f64> = passive.overall.iter().map(|s| s.taps.mean()).collect();
     assert_eq!(
         taps[0], 1.0,
-        "theta_id = 0 stops after exactly one contact (Eq. 7)"
+        "theta_id = 0 stops after exactly one contact [P000 Eq. 7]"
     );
     assert!(taps[0] <= taps[1] && taps[1] <= taps[2], "{taps:?}");
     // Passive perception never moves: the sensor's true location never changes.

@@ -279,7 +279,7 @@ fn pull_sequences_are_reproducible_per_seed() {
     let mut first: Vec<usize> = a.arms[..24].to_vec();
     first.sort_unstable();
     assert_eq!(first, (0..24).collect::<Vec<_>>());
-    // Eq. (9) with beta = 1: r = -0.2 T - e.
+    // [P001 Eq. 9] with beta = 1: r = -0.2 T - e.
     for t in 0..a.arms.len() {
         let r = -0.2 * f64::from(a.taps[t]) - a.err_id[t];
         assert!((a.reward[t] - r).abs() < 1e-12);
@@ -471,7 +471,7 @@ mod optimum_invariants {
     }
 
     proptest! {
-        /// The optimum is the best arm mean, and (comparative statics of Eq. 9) its mean
+        /// The optimum is the best arm mean, and (comparative statics of [P001 Eq. 9]) its mean
         /// decision time never rises as alpha/beta grows, whatever the map.
         #[test]
         fn optimum_is_the_best_mean_and_its_time_falls_with_the_ratio(

@@ -50,7 +50,7 @@ impl PartialEq for Belief {
 }
 
 impl Belief {
-    /// The uniform prior `P(c_n) = 1/N` (paper 000, initialisation of Eqs. (3)-(4)).
+    /// The uniform prior `P(c_n) = 1/N` (paper 000, initialisation of [P000 Eqs. 3-4]).
     pub fn uniform(space: &ClassSpace) -> Self {
         let grid = space.location();
         let n_axes = grid.n_axes();

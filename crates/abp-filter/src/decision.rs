@@ -1,4 +1,4 @@
-//! Threshold decisions on the marginal beliefs (paper 000, Eqs. (7)-(8)).
+//! Threshold decisions on the marginal beliefs [P000 Eqs. 7-8].
 //!
 //! Both decisions fire iff the **largest** marginal belief is **strictly**
 //! greater than the threshold, and then return the MAP index; ties between
@@ -7,18 +7,18 @@
 
 use crate::kernel;
 
-/// Stop decision on the 'what' posterior (paper 000, Eq. (7)): if
+/// Stop decision on the 'what' posterior [P000 Eq. 7]: if
 /// `max_i P(w_i | z_{1:t}) > theta_id`, stop and decide `w_id = argmax_i P(w_i | z_{1:t})`.
 ///
 /// Returns the decided identity, or `None` to keep sensing. The paper applies
-/// Eq. (7) only after at least one contact (a uniform prior with
+/// [P000 Eq. 7] only after at least one contact (a uniform prior with
 /// `theta_id < 1/N_id` would otherwise stop before touching anything): the
 /// caller must update the belief with a contact before calling this.
 pub fn stop_decision(identity_marginal: &[f64], theta_id: f64) -> Option<usize> {
     threshold_argmax(identity_marginal, theta_id)
 }
 
-/// Move decision on the 'where' posterior (paper 000, Eq. (8)): if
+/// Move decision on the 'where' posterior [P000 Eq. 8]: if
 /// `max_l P(x_l | z_{1:t}) > theta_loc`, decide `x_loc = argmax_l P(x_l | z_{1:t})`.
 ///
 /// Returns the MAP flat location, or `None` for no move. `theta_loc = 1` never

@@ -14,7 +14,7 @@ pub enum FilterError {
         /// Number of entries given.
         found: usize,
     },
-    /// A log-likelihood row holds a NaN or infinite entry (paper 000, Eq. (2) is always finite).
+    /// A log-likelihood row holds a NaN or infinite entry ([P000 Eq. 2] is always finite).
     #[error("log-likelihood row entry {index} is {value}; log-likelihoods must be finite")]
     NonFiniteLogLikelihood {
         /// Joint class index of the first offending entry.
@@ -38,7 +38,7 @@ pub enum FilterError {
         /// The offending value.
         value: f64,
     },
-    /// The normaliser of Bayes' rule (paper 000, Eq. (4)) is zero or underflows
+    /// The normaliser of Bayes' rule [P000 Eq. 4] is zero or underflows
     /// (`< f64::MIN_POSITIVE`): no class with belief has any likelihood.
     /// (It is also raised, with an infinite `total_mass`, should the normaliser
     /// ever overflow.)

@@ -1,4 +1,4 @@
-//! Marginal 'where' and 'what' posteriors (paper 000, Eqs. (5)-(6)) and MAP estimates.
+//! Marginal 'where' and 'what' posteriors [P000 Eqs. 5-6] and MAP estimates.
 //!
 //! After a Bayes update the marginals and MAP indices were already computed in
 //! the update's normalisation pass (bit-identical to the loops below), so the
@@ -8,7 +8,7 @@ use crate::{Belief, Result};
 
 impl Belief {
     /// Location marginal `P(x_l | z_{1:t}) = sum_i P(x_l, w_i | z_{1:t})`
-    /// (paper 000, Eq. (5)) written into `out` (length `N_loc`); no allocation.
+    /// [P000 Eq. 5] written into `out` (length `N_loc`); no allocation.
     ///
     /// Errors with [`crate::FilterError::ShapeMismatch`] when `out` has the wrong length.
     pub fn location_marginal_into(&self, out: &mut [f64]) -> Result<()> {
@@ -28,7 +28,7 @@ impl Belief {
     }
 
     /// Identity marginal `P(w_i | z_{1:t}) = sum_l P(x_l, w_i | z_{1:t})`
-    /// (paper 000, Eq. (6)) written into `out` (length `N_id`); no allocation.
+    /// [P000 Eq. 6] written into `out` (length `N_id`); no allocation.
     ///
     /// Errors with [`crate::FilterError::ShapeMismatch`] when `out` has the wrong length.
     pub fn identity_marginal_into(&self, out: &mut [f64]) -> Result<()> {
@@ -46,7 +46,7 @@ impl Belief {
         Ok(())
     }
 
-    /// Location marginal (paper 000, Eq. (5)) as a new vector of length `N_loc`.
+    /// Location marginal [P000 Eq. 5] as a new vector of length `N_loc`.
     pub fn location_marginal(&self) -> Vec<f64> {
         let mut out = vec![0.0; self.n_loc];
         self.location_marginal_into(&mut out)
@@ -54,7 +54,7 @@ impl Belief {
         out
     }
 
-    /// Identity marginal (paper 000, Eq. (6)) as a new vector of length `N_id`.
+    /// Identity marginal [P000 Eq. 6] as a new vector of length `N_id`.
     pub fn identity_marginal(&self) -> Vec<f64> {
         let mut out = vec![0.0; self.n_id];
         self.identity_marginal_into(&mut out)
@@ -62,7 +62,7 @@ impl Belief {
         out
     }
 
-    /// MAP flat location `argmax_l P(x_l | z_{1:t})` (paper 000, Eq. (8));
+    /// MAP flat location `argmax_l P(x_l | z_{1:t})` [P000 Eq. 8];
     /// ties go to the lowest index. No allocation.
     pub fn map_location(&self) -> usize {
         if self.marginals_valid {
@@ -78,7 +78,7 @@ impl Belief {
         best.0
     }
 
-    /// MAP identity `argmax_i P(w_i | z_{1:t})` (paper 000, Eq. (7));
+    /// MAP identity `argmax_i P(w_i | z_{1:t})` [P000 Eq. 7];
     /// ties go to the lowest index. No allocation.
     pub fn map_identity(&self) -> usize {
         if self.marginals_valid {

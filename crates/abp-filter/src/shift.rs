@@ -1,27 +1,27 @@
-//! Keeping the 'where' belief aligned with the sensor after a move (paper 000, Eq. (10)).
+//! Keeping the 'where' belief aligned with the sensor after a move [P000 Eq. 10].
 
 use abp_core::{ClassMove, MAX_AXES};
 
 use crate::{Belief, FilterError, Result, kernel};
 
 impl Belief {
-    /// Shifts the belief after the sensor executed the move `mv` (paper 000, Eq. (10)).
+    /// Shifts the belief after the sensor executed the move `mv` [P000 Eq. 10].
     ///
     /// # Sign convention
     ///
     /// The location `x_l` is the location of the **sensor relative to the
     /// object**, per axis in class units. A move of `+d` classes on an axis
-    /// (the `Δ` of Eq. (9), `x_sensor <- x_sensor + Δ`) takes a sensor that was
+    /// (the `Δ` of [P000 Eq. 9], `x_sensor <- x_sensor + Δ`) takes a sensor that was
     /// at class `c` to class `c + d`, so belief moves *with* the sensor:
     ///
     /// `P'(x_l, w_i) = P(x_l - Δ, w_i)`, i.e. the mass at class `c` goes to `c + d`.
     ///
-    /// For example the fixation move `Δ = x_fix - x_loc` of Eq. (9) carries
+    /// For example the fixation move `Δ = x_fix - x_loc` of [P000 Eq. 9] carries
     /// the MAP location `x_loc` onto `x_fix`. Shift by the move the sensor
     /// actually executed (a backend may clamp a proposed move).
     ///
     /// Classes whose source `x_l - Δ` lies outside the grid get the uniform
-    /// prior value `1/N` (Eq. (10): "beliefs outside the original range ...
+    /// prior value `1/N` ([P000 Eq. 10]: "beliefs outside the original range ...
     /// are uniform"); mass shifted off the grid is dropped; then the whole belief
     /// is renormalised. A zero move leaves the belief exactly unchanged.
     /// Allocation-free.

@@ -1,11 +1,11 @@
-//! Recursive Bayes updates of the joint belief (paper 000, Eqs. (3)-(4)).
+//! Recursive Bayes updates of the joint belief [P000 Eqs. 3-4].
 
 use crate::{Belief, FilterError, Result, kernel};
 
 impl Belief {
     /// Bayes' rule with a log-likelihood row `log_lik[n] = log P(z_t | c_n)`
-    /// (paper 000, Eq. (3)); returns the log marginal likelihood
-    /// `log P(z_t | z_{1:t-1}) = log sum_n P(z_t | c_n) P(c_n | z_{1:t-1})` (Eq. (4)).
+    /// [P000 Eq. 3]; returns the log marginal likelihood
+    /// `log P(z_t | z_{1:t-1}) = log sum_n P(z_t | c_n) P(c_n | z_{1:t-1})` [P000 Eq. 4].
     ///
     /// Numerically stable for any number of contacts: the row maximum is
     /// subtracted before exponentiating and the belief is renormalised at every
@@ -34,13 +34,13 @@ impl Belief {
     }
 
     /// Bayes' rule with a row already in the linear domain, `lik[n] ∝ P(z_t | c_n)`
-    /// (paper 000, Eq. (3)); the fast path for Monte Carlo engines that
+    /// [P000 Eq. 3]; the fast path for Monte Carlo engines that
     /// precompute `exp(log_lik - max log_lik)` once per test contact.
     ///
     /// Gives the same belief as [`Belief::update_log`] on `log_lik` when
     /// `lik = exp(log_lik - c)` for any constant `c`. Returns
     /// `log sum_n lik[n] P(c_n | z_{1:t-1})`, i.e. the log marginal likelihood of
-    /// Eq. (4) for the row *as given*: add `c` back to get `update_log`'s value.
+    /// [P000 Eq. 4] for the row *as given*: add `c` back to get `update_log`'s value.
     ///
     /// Errors (belief unchanged): wrong row length, a NaN, infinite or negative
     /// entry, or a normaliser that is zero or underflows

@@ -1,4 +1,4 @@
-//! Property tests of the public filter API: the invariants paper 000 Eqs. (3)-(10) promise.
+//! Property tests of the public filter API: the invariants [P000 Eqs. 3-10] promise.
 
 use abp_core::{ClassMove, ClassSpace, Identity, LocationAxis};
 use abp_filter::{Belief, LikelihoodRows, move_decision, stop_decision};
@@ -56,7 +56,7 @@ fn assert_close(a: &[f64], b: &[f64]) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// Reference shift written straight from Eq. (10), one joint entry at a time.
+/// Reference shift written straight from [P000 Eq. 10], one joint entry at a time.
 fn naive_shift(s: &ClassSpace, p: &[f64], mv: &ClassMove) -> Vec<f64> {
     let grid = s.location();
     let fill = 1.0 / s.len() as f64;

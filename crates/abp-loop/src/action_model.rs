@@ -1,4 +1,4 @@
-//! The measurement model of an action-chosen task: histograms ([P002 Eqs. 2-3])
+//! The measurement model of an action-chosen task: histograms [P002 Eqs. 2-3]
 //! that score one contact against each object at the known action.
 //!
 //! The data set has joint (action, object) classes with exactly one location

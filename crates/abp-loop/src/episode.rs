@@ -3,14 +3,14 @@
 //! the same parts one contact at a time.
 //!
 //! - **Location-steered** ([`run_episode`], paper 000 Fig. 1, Sec. III):
-//!   contact -> likelihood -> belief update ([P000 Eqs. 3-4]) -> stop?
-//!   ([P000 Eq. 7]) -> move decision and policy ([P000 Eqs. 8-9]) -> the
+//!   contact -> likelihood -> belief update [P000 Eqs. 3-4] -> stop?
+//!   [P000 Eq. 7] -> move decision and policy [P000 Eqs. 8-9] -> the
 //!   environment executes the move -> the belief is shifted by the executed
-//!   move ([P000 Eq. 10]).
+//!   move [P000 Eq. 10].
 //! - **Action-chosen** ([`run_action_episode`], paper 002 Fig. 4): the policy
 //!   chooses an action -> contact -> Bayes update over the objects
-//!   ([P002 Eqs. 4-5]) -> the policy is told -> stop once the belief exceeds
-//!   the threshold ([P002 Eq. 6]).
+//!   [P002 Eqs. 4-5] -> the policy is told -> stop once the belief exceeds
+//!   the threshold [P002 Eq. 6].
 //!
 //! One trial serves a whole ascending list of thresholds when the policy does
 //! not read the threshold: the trajectory up to the first crossing of a
@@ -31,7 +31,7 @@ use crate::{ActionEnvironment, Environment, Evidence, Result};
 pub struct Decision {
     /// Contacts used (the decision time `T`).
     pub contacts: u32,
-    /// MAP identity `w_id` ([P000 Eq. 7]).
+    /// MAP identity `w_id` [P000 Eq. 7].
     pub identity: usize,
     /// MAP flat location `x_loc` at the decision (sensor relative to object).
     pub location: usize,
@@ -46,7 +46,7 @@ pub struct Decision {
 pub struct ActionDecision {
     /// Contacts used (the reaction time).
     pub contacts: u32,
-    /// The MAP object ([P002 Eq. 6]).
+    /// The MAP object [P002 Eq. 6].
     pub object: usize,
     /// Whether the contact cap was hit before the threshold was exceeded.
     pub capped: bool,
@@ -109,7 +109,7 @@ impl EpisodeScratch {
         &self.belief
     }
 
-    /// The identity marginal after the last contact ([P000 Eq. 6]).
+    /// The identity marginal after the last contact [P000 Eq. 6].
     pub fn identity_marginal(&self) -> &[f64] {
         &self.identity_marginal
     }
@@ -152,7 +152,7 @@ impl EpisodeScratch {
         })
     }
 
-    /// The policy's move for the next contact ([P000 Eqs. 8-9]).
+    /// The policy's move for the next contact [P000 Eqs. 8-9].
     pub(crate) fn request_move<P: Policy + ?Sized>(
         &self,
         policy: &mut P,
@@ -161,7 +161,7 @@ impl EpisodeScratch {
         Ok(policy.decide(&self.belief, rng)?)
     }
 
-    /// Shifts the belief by an executed move ([P000 Eq. 10]).
+    /// Shifts the belief by an executed move [P000 Eq. 10].
     pub(crate) fn shift(&mut self, executed: &abp_core::ClassMove) -> Result<()> {
         Ok(self.belief.shift(executed)?)
     }

@@ -8,7 +8,7 @@ use crate::Result;
 /// for a joint belief, one entry per object for an identity-only belief).
 #[derive(Debug, Clone, Copy)]
 pub enum Evidence<'a> {
-    /// `log P(z_t | c_n)` ([P000 Eq. 2]).
+    /// `log P(z_t | c_n)` [P000 Eq. 2].
     LogLikelihood(&'a [f64]),
     /// `P(z_t | c_n)` up to a constant factor (e.g. `exp(ll - max ll)` precomputed).
     Likelihood(&'a [f64]),
@@ -17,7 +17,7 @@ pub enum Evidence<'a> {
 }
 
 impl Evidence<'_> {
-    /// Bayes' rule with this contact ([P000 Eqs. 3-4]): the one place the
+    /// Bayes' rule with this contact [P000 Eqs. 3-4]: the one place the
     /// loops, the sessions and the Monte Carlo engines update a belief.
     pub fn update(self, belief: &mut Belief) -> Result<()> {
         match self {

@@ -118,7 +118,7 @@ impl<T: CartesianTapper> Environment for TapperEnvironment<'_, T> {
 }
 
 /// A live hand (simulator or robot): every grasp is new and is scored by the
-/// object model at the commanded orientation ([P002 Eq. 3]). The model's
+/// object model at the commanded orientation [P002 Eq. 3]. The model's
 /// action axis is the wrist orientation in degrees.
 #[derive(Debug, Clone)]
 pub struct LiveHandEnvironment<'m, H> {

@@ -6,7 +6,7 @@
 //! - [`tapper_predictor`]: one action, `k` rows per joint class (location-steered
 //!   information gain over moves, [P000 Eq. 10] shifts the belief per candidate move);
 //! - [`action_predictor`]: one action per model action, every training contact of
-//!   (action, object) adds its object row ([P002 Eq. 3]) scored at its own action.
+//!   (action, object) adds its object row [P002 Eq. 3] scored at its own action.
 
 use abp_core::{ContactSet, JointClass};
 use abp_model::{HistogramModel, LikelihoodMatrix, held_out_rows};

@@ -40,7 +40,7 @@ impl Progress {
     }
 
     /// Decides every not-yet-decided threshold that the largest entry of
-    /// `marginal` strictly exceeds ([P000 Eq. 7]); returns the indices decided
+    /// `marginal` strictly exceeds [P000 Eq. 7]; returns the indices decided
     /// now and the MAP identity they decide.
     pub(crate) fn cross(
         &mut self,

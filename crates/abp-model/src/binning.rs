@@ -1,4 +1,4 @@
-//! Equal-width bin edges per channel and the value -> bin map `b_k(j)` of paper 000, Eq. (2).
+//! Equal-width bin edges per channel and the value -> bin map `b_k(j)` of [P000 Eq. 2].
 //!
 //! Channel `k` covers `[lower_k, upper_k]` with `bins` equal-width bins; bin `b` is
 //! `[lower_k + b*w, lower_k + (b+1)*w)` with `w = (upper_k - lower_k) / bins`, the last bin

@@ -25,7 +25,7 @@ pub enum ModelError {
     #[error("the training set is empty")]
     EmptyTrainingSet,
 
-    /// A joint class of the class space has no training contact, so Eq. (1) has no data.
+    /// A joint class of the class space has no training contact, so [P000 Eq. 1] has no data.
     #[error(
         "joint class {class} (location classes {location:?}, identity {identity:?}) has no training contacts"
     )]
@@ -176,7 +176,7 @@ pub enum ModelError {
         value: f64,
     },
 
-    /// A stored histogram does not sum to one (Eq. (1) violated).
+    /// A stored histogram does not sum to one ([P000 Eq. 1] violated).
     #[error("model file {}: P(b | class {class}, channel {channel}) sums to {sum}, not 1", file.display())]
     NotNormalised {
         /// The file.

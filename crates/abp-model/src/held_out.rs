@@ -1,8 +1,8 @@
 //! Held-out likelihood rows of the training split: two-fold cross-validation, so an
 //! information-gain predictor sees contacts scored by a model that never saw them.
 //!
-//! Scoring the training contacts with the model trained on them (paper 000 Eq. 2 on
-//! its own Eq. 1 histograms) is over-confident: every sample falls in a bin its own
+//! Scoring the training contacts with the model trained on them ([P000 Eq. 2] on
+//! its own [P000 Eq. 1] histograms) is over-confident: every sample falls in a bin its own
 //! contact filled, so the predicted evidence of a move is sharper than the evidence a
 //! new contact gives. Here each class's contacts are split by rank (even / odd), a
 //! model is trained on each half, and every contact is scored by the other half's model.

@@ -1,4 +1,4 @@
-//! Single-contact log-likelihoods `log P(z | c_n)` for every joint class (paper 000, Eq. (2)).
+//! Single-contact log-likelihoods `log P(z | c_n)` for every joint class [P000 Eq. 2].
 
 use abp_core::ContactRef;
 
@@ -11,7 +11,7 @@ impl HistogramModel {
     /// Writes `log P(z | c_n)` of contact `contact` for every joint class into `out`
     /// (class-space order, `out.len() == n_classes()`), without allocating.
     ///
-    /// Paper 000, Eq. (2): the mean over samples `j` and channels `k` of
+    /// [P000 Eq. 2]: the mean over samples `j` and channels `k` of
     /// `log P(b_k(j) | c_n, k)`, where `b_k(j)` is the bin of `s_k(j)`. Samples are first
     /// counted per `(channel, bin)`; each occupied bin then adds its contiguous row of class
     /// values, weighted by its count.
@@ -60,7 +60,7 @@ impl HistogramModel {
         Ok(())
     }
 
-    /// `log P(z | c_n)` of contact `contact` for every joint class (paper 000, Eq. (2));
+    /// `log P(z | c_n)` of contact `contact` for every joint class [P000 Eq. 2];
     /// see [`HistogramModel::log_likelihood_into`].
     ///
     /// # Errors

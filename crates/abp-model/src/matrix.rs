@@ -1,4 +1,4 @@
-//! The batch likelihood matrix `log P(z_t | c_n)` of a contact set (paper 000, Eq. (2)),
+//! The batch likelihood matrix `log P(z_t | c_n)` of a contact set [P000 Eq. 2],
 //! computed as one dense matrix product with faer.
 
 use abp_core::ContactSet;
@@ -72,7 +72,7 @@ impl LikelihoodMatrix {
 }
 
 impl HistogramModel {
-    /// Log-likelihoods of every contact of `set` for every joint class (paper 000, Eq. (2)).
+    /// Log-likelihoods of every contact of `set` for every joint class [P000 Eq. 2].
     ///
     /// Computed as `counts x table / (samples * channels)`: the per-contact bin-count matrix
     /// `[contacts, channels*bins]` times the log-probability table `[channels*bins, classes]`,

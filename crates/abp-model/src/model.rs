@@ -1,12 +1,12 @@
 //! The trained histogram model: class space, bin edges and the log-probability table
-//! `log P(b | c_n, k)` of paper 000, Eq. (1), plus its read accessors.
+//! `log P(b | c_n, k)` of [P000 Eq. 1], plus its read accessors.
 
 use abp_core::{ClassSpace, JointClass};
 
 use crate::ValidHistogramParams;
 use crate::binning::Binning;
 
-/// A trained histogram measurement model (paper 000, Eqs. (1)-(2)).
+/// A trained histogram measurement model [P000 Eqs. 1-2].
 ///
 /// The log-probability table is stored `[channel][bin][class]`: the row of all `N` joint
 /// classes for one `(channel, bin)` is contiguous, so a contact's log-likelihood is a

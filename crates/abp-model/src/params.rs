@@ -13,7 +13,7 @@ pub const DEFAULT_BINS: usize = 100;
 /// `1e-10` keeps an empty bin at about `1e-10 / h_total` of the class mass: with the 500
 /// training samples per class and channel of the SOLID data set (10 taps x 50 samples),
 /// an empty bin costs `log(2e-13) ~ -29` against `log(1/500) ~ -6.2` for a bin seen once.
-/// Eq. (2) averages over `N_samples x N_channels` values, so this penalty sets how fast a
+/// [P000 Eq. 2] averages over `N_samples x N_channels` values, so this penalty sets how fast a
 /// belief sharpens: on the simulated SOLID data `1e-3` decides about half as fast as
 /// `1e-10`, and the SOLID sweep of `abp-experiment` uses `1e-16` (`log ~ -43`), the value
 /// its simulated data set was calibrated with (figures in `docs/simulators.md`).
@@ -39,7 +39,7 @@ pub enum BinRange {
     Global,
 }
 
-/// Parameters of the histogram measurement model (paper 000, Eqs. (1)-(2)).
+/// Parameters of the histogram measurement model [P000 Eqs. 1-2].
 ///
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|

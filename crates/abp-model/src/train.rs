@@ -1,5 +1,5 @@
 //! Training: per-class, per-channel histograms of the training split, regularised and
-//! normalised into `log P(b | c_n, k)` (paper 000, Eq. (1)).
+//! normalised into `log P(b | c_n, k)` [P000 Eq. 1].
 
 use abp_core::{ClassSpace, ContactSet, JointClass};
 
@@ -30,7 +30,7 @@ impl HistogramModel {
     ///
     /// Bin edges come from the training values (per channel, or one global range, see
     /// [`BinRange`](crate::BinRange)). For joint class `c_n` and channel `k`, `h(b, k)` counts
-    /// the training samples of that class and channel in bin `b`, and (paper 000, Eq. (1)
+    /// the training samples of that class and channel in bin `b`, and ([P000 Eq. 1]
     /// with the `h + epsilon` regulariser of Sec. III)
     ///
     /// `P(b | c_n, k) = (h(b, k) + epsilon) / sum_b' (h(b', k) + epsilon)`.
@@ -96,7 +96,7 @@ impl HistogramModel {
             });
         }
 
-        // Denominator of Eq. (1): every sample of the class lands in exactly one bin.
+        // Denominator of [P000 Eq. 1]: every sample of the class lands in exactly one bin.
         let eps = params.epsilon();
         let log_total: Vec<f64> = per_class
             .iter()

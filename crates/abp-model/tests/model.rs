@@ -1,4 +1,4 @@
-//! Public-API tests of training and evaluation: Eq. (1) normalisation, Eq. (2) closed form,
+//! Public-API tests of training and evaluation: [P000 Eq. 1] normalisation, [P000 Eq. 2] closed form,
 //! batch = per-contact, edge bins, bin ranges and training errors.
 
 use abp_core::{ClassSpace, Contact, ContactSet, Identity, JointClass, LocationAxis};
@@ -24,7 +24,7 @@ fn params(bins: usize, epsilon: f64, range: BinRange) -> abp_model::ValidHistogr
     .unwrap()
 }
 
-/// Eq. (2) evaluated literally, sample by sample, from the public accessors.
+/// [P000 Eq. 2] evaluated literally, sample by sample, from the public accessors.
 fn direct(model: &HistogramModel, values: &[f64]) -> Vec<f64> {
     let (s, k) = (model.samples(), model.channels());
     (0..model.n_classes())
@@ -125,7 +125,7 @@ fn cases() -> impl Strategy<Value = Case> {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
-    /// Eq. (1): every regularised histogram is a probability distribution over bins.
+    /// [P000 Eq. 1]: every regularised histogram is a probability distribution over bins.
     #[test]
     fn histograms_sum_to_one(case in cases()) {
         let model = case.model();
@@ -139,7 +139,7 @@ proptest! {
         }
     }
 
-    /// The faer batch product equals Eq. (2) evaluated per contact and per sample.
+    /// The faer batch product equals [P000 Eq. 2] evaluated per contact and per sample.
     #[test]
     fn batch_matrix_equals_per_contact(case in cases()) {
         let model = case.model();

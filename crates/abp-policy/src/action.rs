@@ -16,7 +16,7 @@ use crate::Result;
 /// 1. `a = policy.choose(&belief, rng)?` — the action of the next contact;
 /// 2. take the contact at `a` and update the belief with its likelihood row;
 /// 3. `policy.observe(a, &belief)?` — the belief *after* that update;
-/// 4. stop when the belief threshold is exceeded (paper 002, Eq. (6)).
+/// 4. stop when the belief threshold is exceeded [P002 Eq. 6].
 ///
 /// [`ActionPolicy::reset`] starts a new trial (the initial exploration starts
 /// over). Object safe (`Box<dyn ActionPolicy>`), `Send`; all randomness comes

@@ -5,7 +5,7 @@
 //!   actions: the action of largest expected information gain among those not
 //!   yet taken in the trial (all actions become available again once every
 //!   action was taken).
-//! - [`IntrinsicProgress`]: a second reading of paper 002 Eqs. (7)-(9) in which
+//! - [`IntrinsicProgress`]: a second reading of [P002 Eqs. 7-9] in which
 //!   the remembered interest of a visited action can send the explorer back to it.
 
 use abp_filter::Belief;
@@ -99,18 +99,18 @@ impl ActionPolicy for InfoGainSpread {
     }
 }
 
-/// Intrinsic motivation read as **progress** (paper 002 Eqs. (7)-(9), second reading).
+/// Intrinsic motivation read as **progress** ([P002 Eqs. 7-9], second reading).
 ///
-/// - Prediction error, Eq. (8): `E(t) = max_i P(w_i | z_{1:t}) - theta`, as
+/// - Prediction error, [P002 Eq. 8]: `E(t) = max_i P(w_i | z_{1:t}) - theta`, as
 ///   [`crate::IntrinsicMotivation`] (`E(0) = 1/N_id - theta`).
-/// - Interest, Eq. (7): the product `E(t-1) * E(t)` taken relative to the
+/// - Interest, [P002 Eq. 7]: the product `E(t-1) * E(t)` taken relative to the
 ///   error before the contact, `I(SM(t)) = E(t-1) E(t) / E(t-1)^2 = E(t) / E(t-1)`:
 ///   the fraction of the distance to the threshold that contact `t` at state
 ///   `SM(t)` left. `I < 1`: the contact brought the belief towards a decision;
 ///   `I > 1`: away from it; `I < 0`: it crossed the threshold. (When
 ///   `E(t-1) = 0` the interest is 1: no progress can be measured.) Each state
 ///   remembers its latest visit.
-/// - Choice, Eq. (9): the most interesting state is the one of most progress,
+/// - Choice, [P002 Eq. 9]: the most interesting state is the one of most progress,
 ///   `a = argmin_SM I(SM)`; an unvisited state counts as `I = 1` (no progress
 ///   known); ties (e.g. all unvisited) are broken uniformly at random.
 ///
@@ -128,7 +128,7 @@ pub struct IntrinsicProgress {
 }
 
 impl IntrinsicProgress {
-    /// The policy over `initial.n_actions()` actions with belief threshold `threshold` (Eq. 8).
+    /// The policy over `initial.n_actions()` actions with belief threshold `threshold` [P002 Eq. 8].
     ///
     /// Errors when `threshold` is outside `[0, 1]`.
     pub fn new(initial: InitialExploration, threshold: f64) -> Result<Self> {

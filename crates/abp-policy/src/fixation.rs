@@ -1,5 +1,5 @@
-//! The 'fixation point' strategy (paper 000, Eq. (9)) gated by the location
-//! threshold `theta_loc` (Eq. (8)).
+//! The 'fixation point' strategy [P000 Eq. 9] gated by the location
+//! threshold `theta_loc` [P000 Eq. 8].
 
 use abp_core::{ClassMove, LocationGrid, MAX_AXES};
 use abp_filter::{Belief, move_decision};
@@ -14,13 +14,13 @@ use crate::{Policy, PolicyError, Result};
 /// | Name | Default | Purpose | Range |
 /// |---|---|---|---|
 /// | `target` | — (required) | fixation point `x_fix` relative to the object, physical units per axis (paper 000 Sec. V-B: `[10.0, 1.0]` mm) | inside the grid on every axis |
-/// | `theta_loc` | `0.0` | location belief threshold of Eq. (8): `1` passive, `(0, 1)` weakly active, `0` active | `[0, 1]` |
+/// | `theta_loc` | `0.0` | location belief threshold of [P000 Eq. 8]: `1` passive, `(0, 1)` weakly active, `0` active | `[0, 1]` |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FixationParams {
     /// Fixation point in the axis units, one value per location axis.
     pub target: Vec<f64>,
-    /// Location belief threshold `theta_loc` of paper 000, Eq. (8).
+    /// Location belief threshold `theta_loc` of [P000 Eq. 8].
     #[serde(default)]
     pub theta_loc: f64,
 }
@@ -113,7 +113,7 @@ impl ValidFixation {
     }
 }
 
-/// Fixation point strategy (paper 000, Eq. (9)) gated by Eq. (8).
+/// Fixation point strategy [P000 Eq. 9] gated by [P000 Eq. 8].
 ///
 /// When the move decision fires (`max_l P(x_l | z_{1:t}) > theta_loc`) with
 /// MAP location `x_loc`, the move is `Δ = x_fix - x_loc` per axis in class
@@ -149,7 +149,7 @@ impl FixationPoint {
         &self.valid
     }
 
-    /// The MAP flat location `x_loc` when the move decision of Eq. (8) fires
+    /// The MAP flat location `x_loc` when the move decision of [P000 Eq. 8] fires
     /// for `belief`, else `None`.
     pub(crate) fn fired_map(&mut self, belief: &Belief) -> Result<Option<usize>> {
         if belief.axis_classes() != self.valid.axis_classes() {

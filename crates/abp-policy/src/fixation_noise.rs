@@ -14,14 +14,14 @@ use crate::{FixationParams, FixationPoint, Policy, PolicyError, Result, ValidFix
 /// | Name | Default | Purpose | Range |
 /// |---|---|---|---|
 /// | `target` | — (required) | fixation point `x_fix`, physical units per axis (paper 000 Sec. V-B: `[10.0, 1.0]` mm) | inside the grid on every axis |
-/// | `theta_loc` | `0.0` | location belief threshold of Eq. (8) (paper 000 Sec. V-C uses only `0`) | `[0, 1]` |
+/// | `theta_loc` | `0.0` | location belief threshold of [P000 Eq. 8] (paper 000 Sec. V-C uses only `0`) | `[0, 1]` |
 /// | `sigma` | — (required) | standard deviation of the relocation noise, **class units** per axis (paper 000 Sec. V-C: `1..=4`) | finite, `>= 0` |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FixationNoiseParams {
     /// Fixation point in the axis units, one value per location axis.
     pub target: Vec<f64>,
-    /// Location belief threshold `theta_loc` of paper 000, Eq. (8).
+    /// Location belief threshold `theta_loc` of [P000 Eq. 8].
     #[serde(default)]
     pub theta_loc: f64,
     /// Noise standard deviation per axis, in classes of that axis.
@@ -85,7 +85,7 @@ impl ValidFixationNoise {
 
 /// Fixation point with relocation noise (paper 000, Sec. III end, Sec. V-C).
 ///
-/// Like [`FixationPoint`] (same Eq. (8) gate), but each move targets a
+/// Like [`FixationPoint`] (same [P000 Eq. 8] gate), but each move targets a
 /// perturbed fixation class: per axis `t = x_fix + N(0, sigma)` in class units,
 /// rounded to the nearest class (halves away from zero) and then **clamped
 /// into the grid** (`0 ..= classes - 1`), so `x_loc + Δ` always stays in the

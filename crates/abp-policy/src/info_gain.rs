@@ -12,7 +12,7 @@ use crate::{ContactPredictor, PolicyError, Result};
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Objective {
     /// Shannon entropy (nats) of the identity marginal,
-    /// `H = -sum_i P(w_i) ln P(w_i)` (paper 000 Eq. (6) marginal): minimising
+    /// `H = -sum_i P(w_i) ln P(w_i)` ([P000 Eq. 6] marginal): minimising
     /// its expectation maximises the expected information gain. The default.
     #[default]
     Entropy,

@@ -1,6 +1,6 @@
 //! Information gain over sensor moves on the location grid (the tapper task):
 //! choose the move whose next contact is expected to leave the least identity
-//! uncertainty, with the belief shifted by each candidate move (paper 000, Eq. (10)).
+//! uncertainty, with the belief shifted by each candidate move [P000 Eq. 10].
 
 use abp_core::{ClassMove, ClassSpace, LocationGrid, MAX_AXES};
 use abp_filter::{Belief, move_decision};
@@ -13,7 +13,7 @@ use crate::{ContactPredictor, InfoGainParams, Policy, PolicyError, Result, Valid
 
 /// The candidate targets of [`InfoGainMoves`]: location classes the MAP
 /// location is moved onto (the candidate move to target `t` is
-/// `Δ = t - x_loc`, as a fixation move of paper 000 Eq. (9)).
+/// `Δ = t - x_loc`, as a fixation move of [P000 Eq. 9]).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub enum MoveTargets {
     /// Every location class of the grid. The default.
@@ -33,7 +33,7 @@ pub enum MoveTargets {
 /// |---|---|---|---|
 /// | `targets` | `All` | candidate target classes for the MAP location | `All`; `Stride(s)` with one `s >= 1` per axis; `Points(p)` with every point inside the grid |
 /// | `stay` | `true` | also consider the zero move (tap again here); considered first, so it wins ties | `true`, `false` (with `false` the target list must not be empty) |
-/// | `theta_loc` | `0.0` | location threshold of paper 000 Eq. (8): only move when `max_l P(x_l) > theta_loc`; `1` never moves | `[0, 1]` |
+/// | `theta_loc` | `0.0` | location threshold of [P000 Eq. 8]: only move when `max_l P(x_l) > theta_loc`; `1` never moves | `[0, 1]` |
 /// | `info` | [`InfoGainParams::default`] | objective and hypothesis pruning (table there) | see [`InfoGainParams`] |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -44,7 +44,7 @@ pub struct InfoGainMoveParams {
     /// Whether the zero move is a candidate.
     #[serde(default = "yes")]
     pub stay: bool,
-    /// Location threshold of paper 000, Eq. (8).
+    /// Location threshold of [P000 Eq. 8].
     #[serde(default)]
     pub theta_loc: f64,
     /// Objective and pruning.
@@ -181,7 +181,7 @@ impl ValidInfoGainMoves {
         self.stay
     }
 
-    /// The location threshold of Eq. (8).
+    /// The location threshold of [P000 Eq. 8].
     pub fn theta_loc(&self) -> f64 {
         self.theta_loc
     }
@@ -199,13 +199,13 @@ impl ValidInfoGainMoves {
 
 /// Information-gain move selection on the location grid (the tapper task); a [`Policy`].
 ///
-/// When the Eq. (8) gate fires (`max_l P(x_l) > theta_loc`, MAP location
+/// When the [P000 Eq. 8] gate fires (`max_l P(x_l) > theta_loc`, MAP location
 /// `x_loc`), every candidate move `Δ` (the zero move if `stay`, then
 /// `t - x_loc` for each candidate target `t`) is scored by the expected
 /// objective after the move and one more contact:
 ///
 /// `E_Δ = sum_c P'(c) * mean_k O(identity marginal of P' * row_{c,k})`,
-/// `P' = shift(P(. | z_{1:t}), Δ)` (paper 000 Eq. (10), computed on a scratch
+/// `P' = shift(P(. | z_{1:t}), Δ)` ([P000 Eq. 10], computed on a scratch
 /// belief reused across decisions),
 ///
 /// with the hypothesis pruning of [`InfoGainParams`] and the rows of a
@@ -307,7 +307,7 @@ impl InfoGainMoves {
     }
 
     /// (move, expected objective) for every candidate of the latest decision
-    /// that passed the Eq. (8) gate, in evaluation order.
+    /// that passed the [P000 Eq. 8] gate, in evaluation order.
     pub fn last_scores(&self) -> &[(ClassMove, f64)] {
         &self.scores
     }

@@ -1,4 +1,4 @@
-//! Intrinsically motivated active exploration (paper 002, Sec. 2.4, Eqs. (7)-(9)):
+//! Intrinsically motivated active exploration (paper 002, Sec. 2.4, [P002 Eqs. 7-9]):
 //! go where the prediction errors were highest.
 
 use abp_filter::Belief;
@@ -39,7 +39,7 @@ impl Unvisited {
 /// | Name | Default | Purpose | Range |
 /// |---|---|---|---|
 /// | `initial` | `[]` | initial exploration: actions of the first contacts, in order (as [`ExplorationParams`]) | distinct indices `< n_actions`, at most `n_actions` |
-/// | `threshold` | — (required) | belief threshold `theta_threshold` of Eq. (8) (use the trial's decision threshold, paper 002 Eq. (6)) | `[0, 1]` |
+/// | `threshold` | — (required) | belief threshold `theta_threshold` of [P002 Eq. 8] (use the trial's decision threshold, [P002 Eq. 6]) | `[0, 1]` |
 /// | `unvisited` | `Novel` | interest of states not yet visited this trial | `Novel`, `Ignored`, `Interest(v)` with `v` finite |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -47,7 +47,7 @@ pub struct IntrinsicParams {
     /// Actions of the first contacts of a trial, in order.
     #[serde(default)]
     pub initial: Vec<usize>,
-    /// Belief threshold of paper 002, Eq. (8).
+    /// Belief threshold of [P002 Eq. 8].
     pub threshold: f64,
     /// Interest of unvisited states.
     #[serde(default)]
@@ -111,7 +111,7 @@ impl ValidIntrinsic {
         &self.initial
     }
 
-    /// The belief threshold of Eq. (8).
+    /// The belief threshold of [P002 Eq. 8].
     pub fn threshold(&self) -> f64 {
         self.threshold
     }
@@ -122,20 +122,20 @@ impl ValidIntrinsic {
     }
 }
 
-/// Intrinsic motivation (paper 002, Sec. 2.4, Eqs. (7)-(9)), read as follows.
+/// Intrinsic motivation (paper 002, Sec. 2.4, [P002 Eqs. 7-9]), read as follows.
 ///
 /// - **Sensorimotor state** `SM`: an action (for the hand, a wrist orientation).
-/// - **Prediction error**, Eq. (8): `E(t) = max_i P(w_i | z_{1:t}) - theta`,
+/// - **Prediction error**, [P002 Eq. 8]: `E(t) = max_i P(w_i | z_{1:t}) - theta`,
 ///   the largest identity posterior after contact `t` minus the belief
 ///   threshold (the paper's "argmax" read as the MAP *value*; for a joint
-///   belief, the identity marginal's maximum, paper 000 Eq. (6)). Before the
-///   first contact `E(0) = 1/N_id - theta` (the uniform prior, paper 002 Eq. (1)).
-/// - **Interest**, Eq. (7): `I(SM(t)) = E(t-1) * E(t)`: when contact `t` is
+///   belief, the identity marginal's maximum, [P000 Eq. 6]). Before the
+///   first contact `E(0) = 1/N_id - theta` (the uniform prior, [P002 Eq. 1]).
+/// - **Interest**, [P002 Eq. 7]: `I(SM(t)) = E(t-1) * E(t)`: when contact `t` is
 ///   taken at state `s = SM(t)`, `s` gets the product of the errors just before
 ///   and just after that contact (consecutive contacts of the trial, whatever
 ///   states they were at). Each state remembers the interest of its **latest**
 ///   visit; a revisit overwrites it.
-/// - **Choice**, Eq. (9): `a = argmax_SM I(SM)` over all states, unvisited
+/// - **Choice**, [P002 Eq. 9]: `a = argmax_SM I(SM)` over all states, unvisited
 ///   ones valued by [`Unvisited`] (default `+inf`: all unvisited states come
 ///   first). **Ties** (equal interest, e.g. several unvisited states) are
 ///   broken uniformly at random with the passed `rng` (one `random_range`
@@ -177,25 +177,25 @@ impl IntrinsicMotivation {
         &self.valid
     }
 
-    /// The interest `I(SM)` of Eq. (7) remembered for `action`, `None` if the
+    /// The interest `I(SM)` of [P002 Eq. 7] remembered for `action`, `None` if the
     /// action was not visited this trial (or is out of range).
     pub fn interest(&self, action: usize) -> Option<f64> {
         self.interest.get(action).copied().flatten()
     }
 
-    /// The prediction error `E(t)` of Eq. (8) after the latest observed
+    /// The prediction error `E(t)` of [P002 Eq. 8] after the latest observed
     /// contact, `None` before the first.
     pub fn last_error(&self) -> Option<f64> {
         self.last_error
     }
 
-    /// The interest Eq. (9) compares for `action`: remembered or by the unvisited rule.
+    /// The interest [P002 Eq. 9] compares for `action`: remembered or by the unvisited rule.
     fn value(&self, action: usize) -> f64 {
         self.interest[action].unwrap_or(self.valid.unvisited.value())
     }
 }
 
-/// `max_i P(w_i | z_{1:t})`, the identity marginal's maximum (paper 000 Eq. (6)); no allocation.
+/// `max_i P(w_i | z_{1:t})`, the identity marginal's maximum [P000 Eq. 6]; no allocation.
 pub(crate) fn max_identity_marginal(belief: &Belief) -> f64 {
     let n_id = belief.n_id();
     (0..n_id)
@@ -218,7 +218,7 @@ impl ActionPolicy for IntrinsicMotivation {
         if let Some(a) = self.valid.initial.at(step) {
             return Ok(a);
         }
-        // Eq. (9): argmax over states, ties uniformly at random.
+        // [P002 Eq. 9]: argmax over states, ties uniformly at random.
         let n = self.interest.len();
         let best = (0..n)
             .map(|a| self.value(a))
@@ -238,12 +238,12 @@ impl ActionPolicy for IntrinsicMotivation {
     fn observe(&mut self, action: usize, belief: &Belief) -> Result<()> {
         crate::exploration::check_action("observed action", action, self.interest.len())?;
         let theta = self.valid.threshold;
-        // Eq. (8), with E(0) from the uniform prior of paper 002 Eq. (1).
+        // [P002 Eq. 8], with E(0) from the uniform prior of [P002 Eq. 1].
         let before = self
             .last_error
             .unwrap_or(1.0 / belief.n_id() as f64 - theta);
         let now = max_identity_marginal(belief) - theta;
-        // Eq. (7).
+        // [P002 Eq. 7].
         self.interest[action] = Some(before * now);
         self.last_error = Some(now);
         Ok(())

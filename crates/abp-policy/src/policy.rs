@@ -10,10 +10,10 @@ use crate::Result;
 /// before each contact, maps the current belief to a sensor move.
 ///
 /// The move is a [`ClassMove`] in class units per axis, the `Δ` of paper 000,
-/// Eq. (9) (`x_sensor <- x_sensor + Δ`); the zero move means "tap again here".
+/// [P000 Eq. 9] (`x_sensor <- x_sensor + Δ`); the zero move means "tap again here".
 /// The caller executes the move (a backend may clamp it to its workspace) and
 /// then shifts the belief by the move actually executed
-/// ([`Belief::shift`], Eq. (10)).
+/// ([`Belief::shift`], [P000 Eq. 10]).
 ///
 /// Object safe: hold policies as `Box<dyn Policy>`. All randomness comes from
 /// the `rng` passed in, so a seeded rng makes runs reproducible. `Send` so a

@@ -13,7 +13,7 @@ use crate::{PolicyError, Result};
 /// The experiment layer fills it from the trained measurement model and
 /// training-split contacts: for a contact `z` of class `c` taken at action `a`,
 /// the row is the model's log-likelihood row `log P(z | c_n)` for all belief
-/// classes `n` (paper 000 Eq. (2), paper 002 Eq. (3)). Rows are stored in the
+/// classes `n` ([P000 Eq. 2], [P002 Eq. 3]). Rows are stored in the
 /// linear domain, each scaled so its maximum is 1 (`exp(row - max row)`):
 /// Bayes' rule is invariant to a per-row factor, and the scale keeps products
 /// with the belief finite.

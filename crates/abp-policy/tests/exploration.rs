@@ -1,5 +1,5 @@
 //! Public-API tests of the action policies of the hand task: random exploration
-//! and intrinsic motivation (paper 002, Sec. 2.4, Eqs. (7)-(9)).
+//! and intrinsic motivation (paper 002, Sec. 2.4, [P002 Eqs. 7-9]).
 
 use abp_core::{ClassSpace, Identity, LocationAxis, stream_rng};
 use abp_filter::Belief;
@@ -118,7 +118,7 @@ fn bad_initial_sets_are_rejected_naming_the_problem() {
     ));
 }
 
-/// Paper 002 Eqs. (7)-(9) by hand: threshold 0.9, two objects, initial
+/// [P002 Eqs. 7-9] by hand: threshold 0.9, two objects, initial
 /// exploration [0, 1, 2] of 4 actions, posteriors after the contacts 0.6, 0.7, 0.5.
 /// E(0) = 0.5 - 0.9 = -0.4, E(1) = -0.3, E(2) = -0.2, E(3) = -0.4, so
 /// I(0) = 0.12, I(1) = 0.06, I(2) = 0.08 and action 3 is unvisited.

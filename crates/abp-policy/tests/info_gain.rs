@@ -359,7 +359,7 @@ fn uninformative_rows_stay_and_the_gate_can_block_moves() {
     let mut rng = stream_rng(0, &[]);
     let mut p = InfoGainMoves::new(&s, flat.clone(), &InfoGainMoveParams::default()).unwrap();
     // Flat rows: a contact changes nothing, so every score is the objective of
-    // the shifted belief alone (Eq. (10) drops and fills mass, which can
+    // the shifted belief alone ([P000 Eq. 10] drops and fills mass, which can
     // change the identity marginal), and the decision is its argmin.
     let mv = p.decide(&b, &mut rng).unwrap();
     let scores = p.last_scores().to_vec();

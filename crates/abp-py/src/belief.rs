@@ -1,4 +1,4 @@
-//! `abp.Belief`: the joint where-what posterior (paper 000 Eqs. 3-10).
+//! `abp.Belief`: the joint where-what posterior [P000 Eqs. 3-10].
 
 use abp_core::ClassMove;
 use abp_filter::{Belief, stop_decision};
@@ -26,7 +26,7 @@ impl PyBelief {
         }
     }
 
-    /// Bayes' rule with one log-likelihood row `log P(z_t | c_n)` (paper 000 Eqs. 3-4),
+    /// Bayes' rule with one log-likelihood row `log P(z_t | c_n)` [P000 Eqs. 3-4],
     /// e.g. `HistogramModel.log_likelihood(tap)`. Returns the log marginal likelihood
     /// `log P(z_t | z_1:t-1)`. On error the belief is unchanged.
     fn update_log(&mut self, row: &Bound<'_, PyAny>) -> PyResult<f64> {
@@ -36,7 +36,7 @@ impl PyBelief {
     }
 
     /// Shifts the belief after the sensor executed `move` (per-axis class deltas,
-    /// paper 000 Eq. 10); classes shifted in from outside the grid get the uniform value.
+    /// [P000 Eq. 10]); classes shifted in from outside the grid get the uniform value.
     #[pyo3(name = "shift")]
     fn shift_by(&mut self, r#move: Vec<i64>) -> PyResult<()> {
         let mv = ClassMove::new(&r#move).map_err(|e| PyAbpError::arg("move", e.to_string()))?;
@@ -55,17 +55,17 @@ impl PyBelief {
         self.inner.probs().to_vec().into_pyarray(py)
     }
 
-    /// `P(w_i | z_1:t)`, float64 `[n_id]` (paper 000 Eq. 6).
+    /// `P(w_i | z_1:t)`, float64 `[n_id]` [P000 Eq. 6].
     fn identity_marginal<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.inner.identity_marginal().into_pyarray(py)
     }
 
-    /// `P(x_l | z_1:t)`, float64 `[n_loc]` (paper 000 Eq. 5).
+    /// `P(x_l | z_1:t)`, float64 `[n_loc]` [P000 Eq. 5].
     fn location_marginal<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.inner.location_marginal().into_pyarray(py)
     }
 
-    /// The stop decision (paper 000 Eq. 7): the MAP identity if its marginal is strictly
+    /// The stop decision [P000 Eq. 7]: the MAP identity if its marginal is strictly
     /// above `theta_id`, else `None`. Meaningful after at least one update.
     fn stop(&self, theta_id: f64) -> PyResult<Option<usize>> {
         if !theta_id.is_finite() {

@@ -1,4 +1,4 @@
-//! `abp.HistogramModel`: the histogram measurement model (paper 000 Eqs. 1-2).
+//! `abp.HistogramModel`: the histogram measurement model [P000 Eqs. 1-2].
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -62,7 +62,7 @@ impl PyModel {
 
 #[pymethods]
 impl PyModel {
-    /// Trains the model on the dataset's training split (paper 000 Eq. 1).
+    /// Trains the model on the dataset's training split [P000 Eq. 1].
     ///
     /// `bins`: equal-width bins per channel (>= 2); `epsilon`: regulariser added to every
     /// bin count (finite, > 0); `range`: `"per-channel"` (each channel's own training range)
@@ -93,7 +93,7 @@ impl PyModel {
     }
 
     /// `log P(z | c_n)` of one contact `tap` (`[samples, channels]`) for every joint class
-    /// (paper 000 Eq. 2), float64 `[n_classes]`, location-major (`n = l * n_id + i`).
+    /// [P000 Eq. 2], float64 `[n_classes]`, location-major (`n = l * n_id + i`).
     fn log_likelihood<'py>(
         &self,
         py: Python<'py>,

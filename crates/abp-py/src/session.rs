@@ -336,7 +336,7 @@ impl PySession {
     }
 
     /// Reports the move the robot executed (per-axis class deltas) after a step that
-    /// asked for one; the belief is shifted by it (paper 000 Eq. 10).
+    /// asked for one; the belief is shifted by it [P000 Eq. 10].
     fn moved(&self, r#move: Vec<i64>) -> PyResult<()> {
         self.lock()?.moved(&r#move).map_err(PyAbpError::from)?;
         Ok(())

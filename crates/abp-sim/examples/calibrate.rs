@@ -127,7 +127,7 @@ fn argmax(v: &[f64]) -> usize {
 }
 
 /// Mean decision time and location / identity errors of the threshold rule on
-/// the identity marginal (paper 000 Eqs. 3-10), passive or fixation-point active.
+/// the identity marginal [P000 Eqs. 3-10], passive or fixation-point active.
 fn monte_carlo(
     space: &ClassSpace,
     m: &LikelihoodMatrix,

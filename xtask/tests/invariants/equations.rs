@@ -63,7 +63,10 @@ fn visit(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
             if name != "target" && !name.starts_with('.') && name != "build" {
                 visit(&p, out);
             }
-        } else if name.ends_with(".rs") || name.ends_with(".md") {
+        } else if [".rs", ".md", ".py", ".pyi", ".ron"]
+            .iter()
+            .any(|x| name.ends_with(x))
+        {
             out.push(p);
         }
     }
@@ -71,7 +74,7 @@ fn visit(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
 
 fn sources() -> Vec<std::path::PathBuf> {
     let mut out = Vec::new();
-    for dir in ["crates", "xtask", "docs"] {
+    for dir in ["crates", "xtask", "docs", "bench", "examples"] {
         visit(&root().join(dir), &mut out);
     }
     out.push(root().join("README.md"));
@@ -140,4 +143,71 @@ fn every_row_names_functions_that_exist() {
             }
         }
     }
+}
+
+/// Citations that are not in the one tag form: `Eq. 7`, `Eq. (7)`, `Eqs. (3)-(4)`,
+/// `paper 001 Eq. 10` outside a `[P00k Eq. n]` tag. Returns `(line, text)` of each.
+fn untagged_citations(text: &str) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let mut from = 0;
+        while let Some(k) = line[from..].find("Eq").map(|k| k + from) {
+            from = k + 2;
+            let rest = &line[k..];
+            let after = rest
+                .strip_prefix("Eqs.")
+                .or_else(|| rest.strip_prefix("Eq."))
+                .map(|r| r.trim_start_matches(' ').trim_start_matches('('));
+            let cites = after.is_some_and(|r| r.starts_with(|c: char| c.is_ascii_digit()));
+            let word_start = k == 0 || !line.as_bytes()[k - 1].is_ascii_alphanumeric();
+            let in_tag = line[..k]
+                .rfind("[P00")
+                .is_some_and(|t| !line[t..k].contains(']'));
+            if cites && word_start && !in_tag {
+                out.push((n + 1, line.trim().to_owned()));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_untagged_check_finds_the_old_forms_and_passes_tags() {
+    for old in [
+        "Eq. 7",
+        "Eq. (7)",
+        "see Eqs. (3)-(4).",
+        "paper 001 Eq. 10",
+        "(Eq.7)",
+    ] {
+        assert_eq!(untagged_citations(old).len(), 1, "{old}");
+    }
+    for ok in [
+        "[P000 Eq. 7]",
+        "[P002 Eqs. 7-9] and [P001 Eq. 10]",
+        "Equation",
+        "Eq. of state",
+    ] {
+        assert!(untagged_citations(ok).is_empty(), "{ok}");
+    }
+}
+
+#[test]
+fn every_citation_is_in_the_tag_form() {
+    let mut found = Vec::new();
+    for file in sources() {
+        // The table itself, and this file's own examples of the old forms.
+        if file.ends_with("docs/equations.md") || file.ends_with("invariants/equations.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&file).unwrap();
+        for (line, cite) in untagged_citations(&text) {
+            found.push(format!("{}:{line}: {cite}", file.display()));
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "cite equations as `[P00k Eq. n]` / `[P00k Eqs. a-b]` (docs/equations.md):\n{}",
+        found.join("\n")
+    );
 }

@@ -12,7 +12,7 @@ pub const N_THRESHOLDS: usize = 13;
 /// Number of fixation points (grid columns) in paper 001.
 pub const N_FIXATIONS: usize = 16;
 
-/// Arm means `-alpha * T(d, x) - beta * e(d, x)` (paper 001 Eq. 9) over a threshold x fixation
+/// Arm means `-alpha * T(d, x) - beta * e(d, x)` [P001 Eq. 9] over a threshold x fixation
 /// grid, with Gaussian noise of the size a real decision would show.
 ///
 /// With `u = d / (rows - 1)` the threshold level and `q = ((x - 7) / 8)^2` the squared distance

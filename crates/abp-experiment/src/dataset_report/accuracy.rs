@@ -1,5 +1,5 @@
 //! Single-contact classification: a histogram model trained on the training split
-//! decides every test tap by its maximum-likelihood joint class (paper 000, Eqs. (1)-(2));
+//! decides every test tap by its maximum-likelihood joint class [P000 Eqs. 1-2];
 //! tallies of identity and location errors overall and per true location class, and the
 //! chance level of a uniform random guess.
 
@@ -126,7 +126,7 @@ fn argmax(row: &[f64]) -> Option<usize> {
 }
 
 /// Trains a histogram model on `train` and decides every tap of `test` by the joint
-/// class of largest likelihood `log P(z_t | c_n)` (paper 000, Eq. (2); a flat prior, so
+/// class of largest likelihood `log P(z_t | c_n)` ([P000 Eq. 2]; a flat prior, so
 /// this is the single-contact MAP decision), tallying the outcomes.
 ///
 /// # Errors

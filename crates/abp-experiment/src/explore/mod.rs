@@ -17,7 +17,7 @@
 //!   test split is never used by any policy.
 //! - Policies: `Random` (paper 002's passive exploration), `Intrinsic` (Eqs.
 //!   7-9 as [`abp_policy::IntrinsicMotivation`], unvisited states novel),
-//!   `IntrinsicProgress` (Eqs. 7-9 read as progress,
+//!   `IntrinsicProgress` ([P002 Eqs. 7-9] read as progress,
 //!   [`abp_policy::IntrinsicProgress`]), `InfoGain` (greedy expected entropy),
 //!   `InfoGainSpread` (the same expectation, no repeats in a trial,
 //!   [`abp_policy::InfoGainSpread`]), `InfoGainRobust` (a uniform draw among
@@ -56,9 +56,9 @@ const PALPATION: &str = include_str!("../../configs/palpation.ron");
 pub enum ExplorePolicy {
     /// Uniformly random actions (paper 002's passive modality).
     Random,
-    /// Paper 002 Eqs. 7-9, today's reading (unvisited states novel).
+    /// [P002 Eqs. 7-9], today's reading (unvisited states novel).
     Intrinsic,
-    /// Paper 002 Eqs. 7-9 read as progress (remembered interest sends the explorer back).
+    /// [P002 Eqs. 7-9] read as progress (remembered interest sends the explorer back).
     IntrinsicProgress,
     /// Greedy expected entropy, cross-validated predictor.
     InfoGain,
@@ -96,7 +96,7 @@ impl ExplorePolicy {
         }
     }
 
-    /// Whether the policy reads the threshold (Eq. 8), so a trial serves one threshold only.
+    /// Whether the policy reads the threshold [P002 Eq. 8], so a trial serves one threshold only.
     pub fn reads_threshold(&self) -> bool {
         matches!(self, Self::Intrinsic | Self::IntrinsicProgress)
     }

@@ -22,14 +22,14 @@ const SHIPPED: &str = include_str!("../../configs/hand.ron");
 /// Largest `info_gain.resimulated`: grasps synthesised per (orientation, object).
 pub(crate) const MAX_RESIMULATED: usize = 1000;
 
-/// The belief thresholds of paper 002 (Eq. 6, Figs. 6-7): `{0, 0.05, ..., 0.95, 0.999}` (21 values).
+/// The belief thresholds of paper 002 ([P002 Eq. 6], Figs. 6-7): `{0, 0.05, ..., 0.95, 0.999}` (21 values).
 pub fn hand_thresholds() -> Vec<f64> {
     let mut t: Vec<f64> = (0..20).map(|i| f64::from(i) / 20.0).collect();
     t.push(0.999);
     t
 }
 
-/// Intrinsic-motivation options (paper 002 Eqs. 7-9; see [`abp_policy::IntrinsicMotivation`]).
+/// Intrinsic-motivation options ([P002 Eqs. 7-9]; see [`abp_policy::IntrinsicMotivation`]).
 ///
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
@@ -140,15 +140,15 @@ impl Default for LiveConfig {
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
 /// | `dataset` | `Builtin("hand-6")` | hand data set (one `orientation` axis in deg) | builtin name or `Dir("path")` |
-/// | `model` | `(epsilon: 1e-3)` (100 bins, per-channel) | histograms, paper 002 Eqs. (2)-(3); the hand experiment was designed with `epsilon = 1e-3` before the library default became `1e-10` (with `1e-10` intrinsic motivation's lead over random at 0.999 shrinks below 2 SE; see `docs/experiments.md`) | see `abp-model` |
+/// | `model` | `(epsilon: 1e-3)` (100 bins, per-channel) | histograms, [P002 Eqs. 2-3]; the hand experiment was designed with `epsilon = 1e-3` before the library default became `1e-10` (with `1e-10` intrinsic motivation's lead over random at 0.999 shrinks below 2 SE; see `docs/experiments.md`) | see `abp-model` |
 /// | `object_model` | `PerOrientation` | score a grasp with the (orientation, object) histograms at the known orientation, or `PerObject` (orientations pooled) | `PerOrientation`, `PerObject` |
-/// | `theta` | `[0, 0.05, ..., 0.95, 0.999]` | belief thresholds, Eq. (6) | each in `[0, 1]`, non-empty |
+/// | `theta` | `[0, 0.05, ..., 0.95, 0.999]` | belief thresholds, [P002 Eq. 6] | each in `[0, 1]`, non-empty |
 /// | `policies` | `[Random, Intrinsic, InfoGain]` | exploration policies compared | non-empty, distinct |
 /// | `initial_deg` | `[0, 120, 240]` | initial exploration: wrist orientations of the first grasps of every trial | distinct dataset orientations the hand can reach, at most the number of orientations |
-/// | `stop_in_initial` | `false` | whether Eq. (6) may stop the trial during the initial exploration | bool |
+/// | `stop_in_initial` | `false` | whether [P002 Eq. 6] may stop the trial during the initial exploration | bool |
 /// | `max_contacts` | `30` (the number of orientations) | contact cap per trial | `>= 1` and `>=` the initial exploration |
 /// | `seed` | `1` | run seed | any `u64` |
-/// | `intrinsic` | see [`IntrinsicConfig`] | Eqs. (7)-(9) | |
+/// | `intrinsic` | see [`IntrinsicConfig`] | [P002 Eqs. 7-9] | |
 /// | `info_gain` | see [`InfoGainConfig`] | information gain | |
 /// | `simulated` | see [`SimulatedConfig`] | Figs. 6-7 | |
 /// | `live` | see [`LiveConfig`] | Figs. 8-9 | |
@@ -249,7 +249,7 @@ pub struct ResolvedHandSweep {
 }
 
 impl ResolvedHandSweep {
-    /// Contacts before the stop rule of Eq. (6) applies.
+    /// Contacts before the stop rule of [P002 Eq. 6] applies.
     pub fn min_contacts(&self) -> u32 {
         if self.stop_in_initial {
             1

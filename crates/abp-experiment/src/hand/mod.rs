@@ -7,15 +7,15 @@
 //! - **The 'where' is known.** The orientation of each grasp is the action the
 //!   policy chose, so the belief is over the objects only: an identity-only
 //!   class space ([`HandModel::belief_space`], `ClassSpace::identity_only`),
-//!   uniform at the start of a trial (paper 002 Eq. (1)), updated by Bayes'
-//!   rule with each grasp (Eqs. (4)-(5)); a trial stops once the largest
-//!   posterior exceeds the threshold and decides the MAP object (Eq. (6)).
+//!   uniform at the start of a trial [P002 Eq. 1], updated by Bayes'
+//!   rule with each grasp [P002 Eqs. 4-5]; a trial stops once the largest
+//!   posterior exceeds the threshold and decides the MAP object [P002 Eq. 6].
 //! - **Measurement model** ([`ObjectModel`]). Default `PerOrientation`: the
-//!   histogram model of `abp-model` (paper 002 Eqs. (2)-(3)) is trained on the
+//!   histogram model of `abp-model` [P002 Eqs. 2-3] is trained on the
 //!   hand data set's joint (orientation, object) classes, and a grasp at
 //!   orientation `o` is scored with the 6 object entries of its joint
 //!   log-likelihood row at location `o`. Option `PerObject`: one histogram set
-//!   per object trained on every orientation pooled (Eqs. (2)-(3) read
+//!   per object trained on every orientation pooled ([P002 Eqs. 2-3] read
 //!   literally, classes = objects).
 //! - **Information-gain predictor** ([`build_predictor`]): for each orientation
 //!   `o` and object `i`, the predictor holds the object log-likelihood rows of
@@ -36,7 +36,7 @@
 //!    recorded test grasp of (orientation, object). Random exploration and
 //!    information gain do not read the threshold, so one trial serves every
 //!    threshold exactly; intrinsic motivation's prediction error
-//!    `E(t) = max P - theta` (Eq. (8)) does, so it runs each threshold separately.
+//!    `E(t) = max P - theta` [P002 Eq. 8] does, so it runs each threshold separately.
 //! 2. **Live hand** (Figs. 8-9, the paper's "real environment"): every object
 //!    explored `repeats` times per policy and threshold, each grasp synthesised
 //!    anew by `abp_sim::HandSim` (fresh noise and placement jitter every grasp).
@@ -153,7 +153,7 @@ pub fn finalize(
     {
         report.paragraph(&format!(
             "Reading of intrinsic motivation: unvisited orientations are Novel (interest +inf) and a trial \
-             ends within {} grasps, at most the {} orientations, so Eq. (9) never compares remembered \
+             ends within {} grasps, at most the {} orientations, so [P002 Eq. 9] never compares remembered \
              interests: intrinsic motivation visits unvisited orientations in random order (random \
              exploration without repeats). See docs/experiments.md for the other readings.",
             config.max_contacts,

@@ -1,5 +1,5 @@
 //! The exploration policies compared on the hand (paper 002 Sec. 3): random
-//! exploration ("passive"), intrinsic motivation ("active", Eqs. 7-9) and
+//! exploration ("passive"), intrinsic motivation ("active", [P002 Eqs. 7-9]) and
 //! information gain (beyond the paper), each after the same initial exploration.
 
 use abp_core::{ClassSpace, SeedStream, derive_seed};
@@ -16,7 +16,7 @@ use crate::{ExperimentError, Result};
 pub enum HandPolicy {
     /// Orientations drawn uniformly at random (paper 002's passive modality).
     Random,
-    /// Intrinsic motivation, paper 002 Eqs. (7)-(9) (the active modality).
+    /// Intrinsic motivation, [P002 Eqs. 7-9] (the active modality).
     Intrinsic,
     /// The orientation of largest expected information gain.
     InfoGain,
@@ -42,7 +42,7 @@ impl HandPolicy {
     }
 
     /// Whether the policy reads the belief threshold (then one trial serves
-    /// one threshold only): intrinsic motivation's `E(t) = max P - theta`, Eq. (8).
+    /// one threshold only): intrinsic motivation's `E(t) = max P - theta`, [P002 Eq. 8].
     pub fn reads_threshold(&self) -> bool {
         matches!(self, Self::Intrinsic)
     }
@@ -99,7 +99,7 @@ impl PolicyFactory {
             HandPolicy::Intrinsic => {
                 let Some(theta) = theta else {
                     return Err(ExperimentError::Internal {
-                        what: "intrinsic motivation without a belief threshold (Eq. 8 reads it)"
+                        what: "intrinsic motivation without a belief threshold ([P002 Eq. 8] reads it)"
                             .into(),
                     });
                 };

@@ -1,5 +1,5 @@
 //! The arms of paper 001 Sec. II-A: every strategy `(theta_id, x_fix)`, a decision
-//! threshold (Eq. 5) times a fixation point (Eq. 6), laid out as an
+//! threshold [P001 Eq. 5] times a fixation point [P001 Eq. 6], laid out as an
 //! [`abp_bandit::ArmGrid`] with thresholds as rows and fixation points as columns.
 
 use abp_bandit::ArmGrid;

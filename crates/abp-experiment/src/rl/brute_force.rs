@@ -49,7 +49,7 @@ pub struct Optimum {
     pub taps: f64,
     /// Mean identity error.
     pub err_id: f64,
-    /// Mean reward `-ratio * taps - err_id` (Eq. 9 with `beta = 1`).
+    /// Mean reward `-ratio * taps - err_id` ([P001 Eq. 9] with `beta = 1`).
     pub reward: f64,
     /// Whether every fixation point of the optimal threshold gives the same mean
     /// reward (the decision comes before any move, so `x_fix` is irrelevant).
@@ -57,7 +57,7 @@ pub struct Optimum {
 }
 
 impl BruteForceMap {
-    /// Mean reward of every arm for `alpha / beta = ratio`: paper 001 Eq. (9),
+    /// Mean reward of every arm for `alpha / beta = ratio`: [P001 Eq. 9],
     /// `r = -alpha T - beta e`, divided by `beta`.
     pub fn arm_means(&self, ratio: f64) -> Vec<f64> {
         self.cells
@@ -279,7 +279,7 @@ pub struct BruteForceParams {
 }
 
 /// Runs the brute-force map: for each fixation point, `episodes` fully active,
-/// noise-free fixation episodes (`theta_loc = 0`, paper 001 Eqs. 6-8) from
+/// noise-free fixation episodes (`theta_loc = 0`, [P001 Eqs. 6-8]) from
 /// uniformly random starts, each recording the decision at every threshold.
 ///
 /// Episode `k` starts from the same (location, rod) and draws the same contact
@@ -317,7 +317,7 @@ pub fn run_brute_force(
             let mut histogram = vec![0u64; params.max_contacts as usize + 1];
             let mut trajectories = Vec::with_capacity(params.trajectories);
             for t in &result.trajectories {
-                // Eq. (5): the first contact whose largest identity marginal exceeds theta.
+                // [P001 Eq. 5]: the first contact whose largest identity marginal exceeds theta.
                 let stop = t
                     .max_identity
                     .iter()

@@ -24,7 +24,7 @@ pub fn rl_thresholds() -> Vec<f64> {
     t
 }
 
-/// Which fixation points `x_fix` (Eq. 6 of paper 001) are arms.
+/// Which fixation points `x_fix` [P001 Eq. 6] are arms.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub enum FixationSet {
     /// Every location class, at its representative value `origin + c * step`
@@ -35,7 +35,7 @@ pub enum FixationSet {
     Points(Vec<f64>),
 }
 
-/// Values of the risk ratio `alpha / beta` of Eq. (9) of paper 001.
+/// Values of the risk ratio `alpha / beta` of [P001 Eq. 9].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum RiskRatios {
     /// `max * k / count` for `k = 1..=count` (paper 001 Fig. 7: 100 values in `(0, 0.4]`).
@@ -105,14 +105,14 @@ impl Default for BruteForceConfig {
 ///
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
-/// | `risk` | `(alpha: 0.2, beta: 1.0)` | Eq. (9) coefficients; rewards use `beta = 1`, `alpha = alpha / beta` | finite, `>= 0`, `beta > 0` |
+/// | `risk` | `(alpha: 0.2, beta: 1.0)` | [P001 Eq. 9] coefficients; rewards use `beta = 1`, `alpha = alpha / beta` | finite, `>= 0`, `beta > 0` |
 /// | `trials` | `5000` | learning trials (arm pulls) | `>= 1` |
-/// | `learner` | `OptimisticGreedy((initial_value: 100.0))` | the learner (Eq. 10) | any `abp_bandit::LearnerSpec` |
+/// | `learner` | `OptimisticGreedy((initial_value: 100.0))` | the learner [P001 Eq. 10] | any `abp_bandit::LearnerSpec` |
 /// | `smooth` | `100` | moving-average window of Fig. 6 | `>= 1` |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LearningRunConfig {
-    /// Risk coefficients of Eq. (9).
+    /// Risk coefficients of [P001 Eq. 9].
     pub risk: RiskReward,
     /// Learning trials.
     pub trials: usize,
@@ -222,9 +222,9 @@ impl Default for ComparisonConfig {
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
 /// | `dataset` | `Builtin("rl-1d")` | data to replay | builtin name or `Dir("path")`; one location axis |
-/// | `model` | `()` (100 bins, eps 1e-10, per-channel) | histogram model, paper 001 Eq. (1) | see `abp-model` |
-/// | `theta_id` | `[0, 0.1, ..., 0.9, 0.95, 0.99, 0.999]` | thresholds, Eq. (5) (arm rows) | each in `[0, 1]`, non-empty |
-/// | `fixation` | `EveryClass` | fixation points, Eq. (6) (arm columns) | `EveryClass` or `Points([..])` inside the grid, distinct classes |
+/// | `model` | `()` (100 bins, eps 1e-10, per-channel) | histogram model, [P001 Eq. 1] | see `abp-model` |
+/// | `theta_id` | `[0, 0.1, ..., 0.9, 0.95, 0.99, 0.999]` | thresholds, [P001 Eq. 5] (arm rows) | each in `[0, 1]`, non-empty |
+/// | `fixation` | `EveryClass` | fixation points, [P001 Eq. 6] (arm columns) | `EveryClass` or `Points([..])` inside the grid, distinct classes |
 /// | `max_contacts` | `100` | contact cap per episode | `>= 1` |
 /// | `seed` | `1` | run seed; every stream derives from it | any `u64` |
 /// | `final_window` | `500` | last trials averaged as the "final" outcome of a run | `1..=trials` of every learning part |

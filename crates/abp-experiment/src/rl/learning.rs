@@ -1,6 +1,6 @@
-//! Learning active perception by reinforcement (paper 001 Sec. II-A, Eqs. 9-10):
+//! Learning active perception by reinforcement (paper 001 Sec. II-A, [P001 Eqs. 9-10]):
 //! each arm pull is one full active-perception episode with the arm's threshold
-//! and fixation point, rewarded by `r = -alpha T - beta e` (Eq. 9, normalised to
+//! and fixation point, rewarded by `r = -alpha T - beta e` ([P001 Eq. 9], normalised to
 //! `beta = 1`), and fed to an `abp-bandit` learner.
 //!
 //! Pulls of one run are sequential (the learner adapts), so runs, not pulls, go
@@ -47,7 +47,7 @@ pub struct PullOutcome {
 
 /// The bandit whose arms are active-perception strategies: pulling arm
 /// `(theta_id, x_fix)` runs one episode of fully active, noise-free fixation
-/// (paper 001 Eqs. 5-8) from a uniformly random start location and rod.
+/// [P001 Eqs. 5-8] from a uniformly random start location and rod.
 #[derive(Debug)]
 pub struct PerceptionBandit<'a> {
     space: &'a ClassSpace,
@@ -140,7 +140,7 @@ pub struct Trace {
     pub taps: Vec<u32>,
     /// Identity error of each trial.
     pub err_id: Vec<f64>,
-    /// Reward of each trial (Eq. 9, `beta = 1`).
+    /// Reward of each trial ([P001 Eq. 9], `beta = 1`).
     pub reward: Vec<f64>,
     /// The learner's greedy arm after the last trial ([`Learner::best_arm`]).
     pub greedy_arm: usize,
@@ -156,7 +156,7 @@ fn spec_key(spec: &LearnerSpec) -> u64 {
 
 /// Runs `trials` learning trials of the learner `spec` at `alpha / beta = ratio`
 /// as repeat `repeat` (paper 001 Sec. II-A: select an arm, pull it, reward
-/// `-ratio * T - e`, update, Eq. 10 for the greedy learners).
+/// `-ratio * T - e`, update, [P001 Eq. 10] for the greedy learners).
 pub fn run_learner(
     bandit: &mut PerceptionBandit<'_>,
     spec: &LearnerSpec,

@@ -1,4 +1,4 @@
-//! The reinforcement-learning experiments of paper 001 (Sec. II-A Eqs. 6-10,
+//! The reinforcement-learning experiments of paper 001 (Sec. II-A [P001 Eqs. 6-10],
 //! Sec. III, Figs. 4-7): active perception whose decision threshold and fixation
 //! point are learnt by a multi-armed bandit, plus a comparison of every learner
 //! of `abp-bandit` by cumulative regret.

@@ -532,7 +532,7 @@ pub fn finalize(out: &OutputDir, manifest: &RlManifest, results: &RlResults) -> 
         &format!(
             "Active Bayesian perception and reinforcement learning (paper 001). Dataset {} (checksum {}), \
              {} arms ({} thresholds x {} fixation points), {} episodes per arm in the brute-force map, seed {}, \
-             source revision {}. Rewards r = -(alpha/beta) T - e (Eq. 9 with beta = 1), e the identity error in {}.",
+             source revision {}. Rewards r = -(alpha/beta) T - e ([P001 Eq. 9] with beta = 1), e the identity error in {}.",
             manifest.dataset_dir.display(),
             manifest.dataset_checksum,
             config.arms.len(),

@@ -19,11 +19,11 @@ use crate::{ExperimentError, Result};
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
 /// | `dataset` | `Builtin("solid-2d")` | data to replay | builtin name or `Dir("path")` |
-/// | `model` | `(epsilon: 1e-16)` (100 bins, per-channel) | histogram model, Eqs. (1)-(2); `1e-16` instead of the library's `1e-10`: the calibration of `solid-2d` (docs/simulators.md, "Recalibration with the whole-skin bulge") | see `abp-model` |
-/// | `theta_id` | `[0, 0.1, ..., 0.9, 0.95, 0.99]` | identity thresholds, Eq. (7) | each in `[0, 1]` |
-/// | `theta_loc` | same list plus `1` (passive) | location thresholds, Eq. (8), noise-free fixation | each in `[0, 1]` |
+/// | `model` | `(epsilon: 1e-16)` (100 bins, per-channel) | histogram model, [P000 Eqs. 1-2]; `1e-16` instead of the library's `1e-10`: the calibration of `solid-2d` (docs/simulators.md, "Recalibration with the whole-skin bulge") | see `abp-model` |
+/// | `theta_id` | `[0, 0.1, ..., 0.9, 0.95, 0.99]` | identity thresholds, [P000 Eq. 7] | each in `[0, 1]` |
+/// | `theta_loc` | same list plus `1` (passive) | location thresholds, [P000 Eq. 8], noise-free fixation | each in `[0, 1]` |
 /// | `sigma` | `[1, 2, 3, 4]` | fixation noise (class units), fully active (`theta_loc = 0`) | each `>= 0` |
-/// | `fixation` | x centre, y one quarter up (paper: 10 mm, 1.0 mm) | fixation point `x_fix`, Eq. (9), physical units | inside the grid |
+/// | `fixation` | x centre, y one quarter up (paper: 10 mm, 1.0 mm) | fixation point `x_fix`, [P000 Eq. 9], physical units | inside the grid |
 /// | `trials` | `5000` | Monte Carlo trials per configuration | `1..=10^8`, estimated memory <= 8 GiB |
 /// | `seed` | `1` | run seed; every stream derives from it | any `u64` |
 /// | `max_contacts` | `100` | contact cap per episode | `1..=10^6` |
@@ -56,7 +56,7 @@ pub struct SolidSweepConfig {
     pub info_gain: Option<bool>,
 }
 
-/// The SOLID sweep's histogram regulariser `epsilon` (paper 000 Eq. 2 asks only for
+/// The SOLID sweep's histogram regulariser `epsilon` ([P000 Eq. 2] asks only for
 /// `epsilon << 1`). A `model` written in RON without `epsilon` gets the library
 /// default `1e-10` instead.
 pub const SOLID_EPSILON: f64 = 1e-16;

@@ -59,7 +59,7 @@ impl std::fmt::Debug for ActionSession {
 }
 
 impl ActionSession {
-    /// A session from a uniform belief over `model`'s objects ([P002 Eq. 1]).
+    /// A session from a uniform belief over `model`'s objects [P002 Eq. 1].
     ///
     /// Errors when `params` is out of range or `policy` chooses among another
     /// number of actions than the model has.
@@ -104,7 +104,7 @@ impl ActionSession {
     }
 
     /// Scores `contact`, taken at [`ActionSession::next_action`], with the
-    /// model ([P002 Eq. 3]) and takes it.
+    /// model [P002 Eq. 3] and takes it.
     pub fn observe(&mut self, contact: ContactRef<'_>) -> Result<ActionStep> {
         let action = self.ready()?;
         self.model.object_log_lik_into(

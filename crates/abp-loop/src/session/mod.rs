@@ -9,7 +9,7 @@
 //!    policy's `next_move` (classes per axis);
 //! 3. the robot executes the move (clamped to its reach) and reports what it
 //!    executed with [`TapperSession::moved`]; the belief is shifted by it
-//!    ([P000 Eq. 10]); then back to 1.
+//!    [P000 Eq. 10]; then back to 1.
 //!
 //! An action-chosen session ([`ActionSession`], paper 002): the robot takes the
 //! contact of [`ActionSession::next_action`] and calls

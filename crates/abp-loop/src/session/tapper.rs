@@ -1,5 +1,5 @@
 //! The location-steered online session (paper 000): the robot taps, reports
-//! each executed move, and the belief is shifted by it ([P000 Eq. 10]).
+//! each executed move, and the belief is shifted by it [P000 Eq. 10].
 
 use std::sync::Arc;
 
@@ -20,9 +20,9 @@ use crate::{Evidence, LoopError, Result};
 pub struct TapperStep {
     /// Contacts so far.
     pub contacts: u32,
-    /// `P(w_i | z_1:t)`, one entry per identity ([P000 Eq. 6]).
+    /// `P(w_i | z_1:t)`, one entry per identity [P000 Eq. 6].
     pub identity_marginal: Vec<f64>,
-    /// `P(x_l | z_1:t)`, one entry per flat location ([P000 Eq. 5]).
+    /// `P(x_l | z_1:t)`, one entry per flat location [P000 Eq. 5].
     pub location_marginal: Vec<f64>,
     /// MAP identity.
     pub map_identity: usize,
@@ -100,7 +100,7 @@ impl TapperSession {
         self.done = false;
     }
 
-    /// Scores `contact` with the model ([P000 Eq. 2]) and takes it.
+    /// Scores `contact` with the model [P000 Eq. 2] and takes it.
     ///
     /// Errors: the contact's shape differs from the model's, a move is pending
     /// ([`LoopError::MovePending`]), or the session is done.
@@ -123,7 +123,7 @@ impl TapperSession {
 
     /// Reports the move the robot executed after a step that asked for one
     /// (the requested move, or less where the robot's reach clamped it);
-    /// the belief is shifted by it ([P000 Eq. 10]).
+    /// the belief is shifted by it [P000 Eq. 10].
     pub fn moved(&mut self, executed: &ClassMove) -> Result<()> {
         if self.pending.is_none() {
             return Err(LoopError::NoMoveRequested);

@@ -3,8 +3,8 @@
 numpy bindings of the abp Rust workspace:
 
 - :func:`read_dataset` / :class:`Dataset` — the on-disk dataset format as numpy arrays;
-- :class:`HistogramModel` — the histogram measurement model (paper 000 Eqs. 1-2);
-- :class:`Belief` — the joint where-what posterior (paper 000 Eqs. 3-10);
+- :class:`HistogramModel` — the histogram measurement model [P000 Eqs. 1-2];
+- :class:`Belief` — the joint where-what posterior [P000 Eqs. 3-10];
 - :class:`Session` — the online perception session (location-steered or action-chosen);
 - :func:`run_sweep` — any sweep ``cargo xtask sweep`` runs.
 

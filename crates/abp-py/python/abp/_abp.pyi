@@ -88,7 +88,7 @@ def read_dataset(path: _Path) -> Dataset:
     """Reads and checks the dataset folder ``path`` (``docs/dataset-format.md``)."""
 
 class HistogramModel:
-    """The histogram measurement model (paper 000 Eqs. 1-2) over a dataset's joint classes."""
+    """The histogram measurement model [P000 Eqs. 1-2] over a dataset's joint classes."""
 
     @staticmethod
     def fit(
@@ -135,20 +135,20 @@ class Belief:
     def uniform(model: HistogramModel) -> Belief:
         """The uniform prior over ``model``'s joint classes."""
     def update_log(self, row: _Floats) -> float:
-        """Bayes' rule with a log-likelihood row (Eqs. 3-4); returns ``log P(z_t | z_1:t-1)``."""
+        """Bayes' rule with a log-likelihood row [P000 Eqs. 3-4]; returns ``log P(z_t | z_1:t-1)``."""
     def shift(self, move: Sequence[int]) -> None:
-        """Shifts the belief by an executed move, per-axis class deltas (Eq. 10)."""
+        """Shifts the belief by an executed move, per-axis class deltas [P000 Eq. 10]."""
     def reset(self) -> None:
         """Back to the uniform prior."""
     @property
     def probs(self) -> npt.NDArray[np.float64]:
         """The joint probabilities ``[n_classes]`` (a copy)."""
     def identity_marginal(self) -> npt.NDArray[np.float64]:
-        """``P(w_i | z_1:t)``, ``[n_id]`` (Eq. 6)."""
+        """``P(w_i | z_1:t)``, ``[n_id]`` [P000 Eq. 6]."""
     def location_marginal(self) -> npt.NDArray[np.float64]:
-        """``P(x_l | z_1:t)``, ``[n_loc]`` (Eq. 5)."""
+        """``P(x_l | z_1:t)``, ``[n_loc]`` [P000 Eq. 5]."""
     def stop(self, theta_id: float) -> int | None:
-        """The MAP identity if its marginal is strictly above ``theta_id`` (Eq. 7), else ``None``."""
+        """The MAP identity if its marginal is strictly above ``theta_id`` [P000 Eq. 7], else ``None``."""
     def map_identity(self) -> int: ...
     def map_location(self) -> int: ...
     @property
