@@ -6,7 +6,7 @@
 use std::hint::black_box;
 use std::sync::Arc;
 
-use abp_core::{ClassSpace, Contact, ContactSet, Identity, JointClass, LocationAxis};
+use abp_core::{ClassSpace, Contact, ContactSet, JointClass};
 use abp_loop::{SessionParams, TapperSession};
 use abp_model::{HistogramModel, HistogramParams};
 use abp_policy::{FixationParams, FixationPoint};
@@ -16,14 +16,7 @@ const SAMPLES: usize = 50;
 const CHANNELS: usize = 12;
 
 fn space() -> ClassSpace {
-    ClassSpace::new(
-        vec![
-            LocationAxis::new("x", "mm", 0.0, 1.0, 20).unwrap(),
-            LocationAxis::new("y", "mm", 0.0, 0.4, 10).unwrap(),
-        ],
-        Identity::labelled("rod", ["4", "6", "8", "10", "12"]).unwrap(),
-    )
-    .unwrap()
+    abp_testkit::solid_space()
 }
 
 /// A deterministic contact of class `c`, variant `k`.

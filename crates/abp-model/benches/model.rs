@@ -3,7 +3,7 @@
 
 use std::hint::black_box;
 
-use abp_core::{ClassSpace, ContactSet, Identity, JointClass, LocationAxis, stream_rng};
+use abp_core::{ClassSpace, ContactSet, JointClass, stream_rng};
 use abp_model::{HistogramModel, HistogramParams};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rand::RngExt;
@@ -13,14 +13,7 @@ const CHANNELS: usize = 12;
 const TAPS_PER_CLASS: usize = 10;
 
 fn space() -> ClassSpace {
-    ClassSpace::new(
-        vec![
-            LocationAxis::new("x", "mm", 0.0, 1.0, 20).unwrap(),
-            LocationAxis::new("y", "mm", 0.0, 0.4, 10).unwrap(),
-        ],
-        Identity::labelled("rod", ["4", "6", "8", "10", "12"]).unwrap(),
-    )
-    .unwrap()
+    abp_testkit::solid_space()
 }
 
 /// `TAPS_PER_CLASS` taps per class: a class-specific peak per channel decaying over

@@ -77,12 +77,10 @@ pub(super) fn examples(len: usize) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use abp_core::{Identity, JointClass, LocationAxis};
+    use abp_core::{Identity, JointClass};
 
     fn space() -> ClassSpace {
-        let x = LocationAxis::new("x", "mm", 0.0, 1.0, 3).unwrap();
-        let y = LocationAxis::new("y", "mm", 0.0, 0.4, 2).unwrap();
-        ClassSpace::new(vec![x, y], Identity::labelled("o", ["a", "b"]).unwrap()).unwrap()
+        abp_testkit::grid_space(&[3, 2], &["a", "b"])
     }
 
     /// Recorded as in the paper: for each y, sweep x; identity `b` only at x = 1.

@@ -181,16 +181,11 @@ impl ArmSet {
 
 #[cfg(test)]
 mod tests {
-    use abp_core::{Identity, LocationAxis};
 
     use super::*;
 
     fn space() -> ClassSpace {
-        ClassSpace::new(
-            vec![LocationAxis::new("x", "mm", 0.0, 1.0, 16).unwrap()],
-            Identity::labelled("rod", ["a", "b"]).unwrap(),
-        )
-        .unwrap()
+        abp_testkit::grid_space(&[16], &["a", "b"])
     }
 
     #[test]

@@ -402,7 +402,7 @@ pub fn solid_checks(space: &ClassSpace, results: &[SteeringResult]) -> Vec<Check
 
 #[cfg(test)]
 mod tests {
-    use abp_core::{Identity, LocationAxis, stream_rng};
+    use abp_core::stream_rng;
     use rand::RngExt;
 
     use super::*;
@@ -460,14 +460,7 @@ mod tests {
     }
 
     fn space() -> ClassSpace {
-        ClassSpace::new(
-            vec![
-                LocationAxis::new("x", "mm", 0.0, 1.0, 20).unwrap(),
-                LocationAxis::new("y", "mm", 0.0, 0.4, 10).unwrap(),
-            ],
-            Identity::labelled("rod", ["a", "b"]).unwrap(),
-        )
-        .unwrap()
+        abp_testkit::grid_space(&[20, 10], &["a", "b"])
     }
 
     fn finding2(results: &[SteeringResult]) -> Check {

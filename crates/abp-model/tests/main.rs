@@ -1,0 +1,4 @@
+//! The integration tests of abp-model, one binary (`autotests = false`: a new test file is a module here).
+
+mod io;
+mod model;
