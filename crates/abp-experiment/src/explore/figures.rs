@@ -41,7 +41,7 @@ pub(super) fn results_csv(rows: &[ExploreRow]) -> Result<Vec<u8>> {
         ])
         .map_err(&err)?;
     }
-    w.into_inner().map_err(|e| ExperimentError::CorruptResults {
+    w.into_inner().map_err(|e| ExperimentError::WriteFailed {
         path: "results.csv".into(),
         reason: e.to_string(),
     })
