@@ -13,6 +13,9 @@ use serde_json::value::RawValue;
 use crate::spec::{AnySession, AnyStep, PolicyKind, SessionSpec};
 use crate::{BridgeError, Result, Served};
 
+mod tap;
+use tap::parse_tap;
+
 /// The protocol name `hello` replies with.
 pub const PROTOCOL_NAME: &str = "abp-bridge";
 /// The protocol version this server speaks.
@@ -419,138 +422,6 @@ fn rename_filter(e: BridgeError, to: &str) -> BridgeError {
         BridgeError::Loop(abp_loop::LoopError::Filter(f)) => BridgeError::field(to, f.to_string()),
         other => other,
     }
-}
-
-/// Parses `tap`, a `samples x channels` array of arrays, into `out` (sample-major).
-/// Parses a `tap` (`samples` arrays of `channels` numbers) straight into `out`, without a
-/// `Vec` per sample; errors say which sample is off.
-struct TapSeed<'o> {
-    samples: usize,
-    channels: usize,
-    out: &'o mut Vec<f64>,
-}
-
-/// One sample of a tap: `channels` numbers appended to `out`.
-struct SampleSeed<'o> {
-    index: usize,
-    channels: usize,
-    out: &'o mut Vec<f64>,
-}
-
-impl<'de> serde::de::DeserializeSeed<'de> for TapSeed<'_> {
-    type Value = ();
-    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        d.deserialize_seq(self)
-    }
-}
-
-impl<'de> serde::de::Visitor<'de> for TapSeed<'_> {
-    type Value = ();
-    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "an array of {} arrays of {} numbers",
-            self.samples, self.channels
-        )
-    }
-    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
-        use serde::de::Error;
-        let mut index = 0;
-        loop {
-            if index == self.samples {
-                if seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
-                    let mut n = self.samples + 1;
-                    while seq.next_element::<serde::de::IgnoredAny>()?.is_some() {
-                        n += 1;
-                    }
-                    return Err(A::Error::custom(format_args!(
-                        "has {n} samples, the model expects {} (x {} channels)",
-                        self.samples, self.channels
-                    )));
-                }
-                return Ok(());
-            }
-            let seed = SampleSeed {
-                index,
-                channels: self.channels,
-                out: &mut *self.out,
-            };
-            if seq.next_element_seed(seed)?.is_none() {
-                return Err(A::Error::custom(format_args!(
-                    "has {index} samples, the model expects {} (x {} channels)",
-                    self.samples, self.channels
-                )));
-            }
-            index += 1;
-        }
-    }
-}
-
-impl<'de> serde::de::DeserializeSeed<'de> for SampleSeed<'_> {
-    type Value = ();
-    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        d.deserialize_seq(self)
-    }
-}
-
-impl<'de> serde::de::Visitor<'de> for SampleSeed<'_> {
-    type Value = ();
-    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "sample {} as an array of {} numbers",
-            self.index, self.channels
-        )
-    }
-    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
-        use serde::de::Error;
-        let mut found = 0;
-        while let Some(v) = seq.next_element::<f64>()? {
-            if found < self.channels {
-                self.out.push(v);
-            }
-            found += 1;
-        }
-        if found != self.channels {
-            return Err(A::Error::custom(format_args!(
-                "sample {} has {found} channels, the model expects {}",
-                self.index, self.channels
-            )));
-        }
-        Ok(())
-    }
-}
-
-fn parse_tap(
-    raw: Option<&RawValue>,
-    samples: usize,
-    channels: usize,
-    out: &mut Vec<f64>,
-) -> Result<()> {
-    use serde::de::DeserializeSeed;
-    let raw = raw.ok_or_else(|| BridgeError::field("tap", "missing"))?;
-    out.clear();
-    out.reserve(samples * channels);
-    let mut de = serde_json::Deserializer::from_str(raw.get());
-    TapSeed {
-        samples,
-        channels,
-        out,
-    }
-    .deserialize(&mut de)
-    .and_then(|()| de.end())
-    .map_err(|e| {
-        let text = strip_position(&e);
-        // Shape errors are ours; type errors get the expected shape.
-        if text.contains("the model expects") {
-            BridgeError::field("tap", text)
-        } else {
-            BridgeError::field(
-                "tap",
-                format!("must be an array of {samples} arrays of {channels} numbers ({text})"),
-            )
-        }
-    })
 }
 
 fn write_id(out: &mut Vec<u8>, id: Option<&RawValue>) {
