@@ -95,6 +95,9 @@ pub(crate) struct SweepArgs {
     /// Also run the information-gain policy.
     #[arg(long)]
     pub(crate) info_gain: bool,
+    /// Also write per_location.csv (SOLID sweep; 7 MB at the defaults).
+    #[arg(long)]
+    pub(crate) per_location: bool,
     /// Simulated recordings to judge the findings over: the built-in data set rebuilt from this many recipe seeds (the shipped seed, then 1, 2, ...; cached under datasets/build/NAME@seed-S).
     #[arg(long, default_value_t = 1)]
     pub(crate) recordings: usize,

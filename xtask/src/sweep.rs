@@ -2,11 +2,11 @@
 
 use std::path::PathBuf;
 
+use abp_experiment::check::checks_text;
 use abp_experiment::config::{DatasetSource, SolidSweepConfig, SweepFile};
 use abp_experiment::explore::{ExploreConfig, run_explore as run_explore_sweep};
 use abp_experiment::hand::{HandSweepConfig, merge_hand, run_hand_sweep};
 use abp_experiment::output::{FolderContent, Shard, inspect_folder};
-use abp_experiment::report::checks_text;
 use abp_experiment::rl::{FixationSet, RlSweepConfig, merge_rl, run_rl_sweep};
 use abp_experiment::runner::SweepOptions;
 use abp_experiment::solid::{merge_solid, run_solid_sweep};
@@ -49,6 +49,7 @@ pub(crate) fn rl_config(
         ("--theta-loc", args.theta_loc.is_some()),
         ("--sigma", args.sigma.is_some()),
         ("--info-gain", args.info_gain),
+        ("--per-location", args.per_location),
     ] {
         if set {
             bail!("{flag} does not apply to the rl sweep");
@@ -124,7 +125,7 @@ fn shard_name(args: &SweepArgs, name: &str) -> anyhow::Result<(String, Option<Sh
 }
 
 /// The closing lines of a run: the checks and the report, or where a shard went.
-fn done_text(out: &std::path::Path, checks: &[abp_experiment::report::Check], finished: bool) {
+fn done_text(out: &std::path::Path, checks: &[abp_experiment::check::Check], finished: bool) {
     if finished {
         print!("{}", checks_text(checks));
         println!("report: {}", out.join("report.html").display());
@@ -166,6 +167,7 @@ pub(crate) fn hand_config(
         ("--sigma", args.sigma.is_some()),
         ("--fixation", args.fixation.is_some()),
         ("--info-gain", args.info_gain),
+        ("--per-location", args.per_location),
     ] {
         if set {
             bail!("{flag} does not apply to the hand sweep");
@@ -236,6 +238,9 @@ pub(crate) fn solid_config(
     if args.info_gain {
         config.info_gain = Some(true);
     }
+    if args.per_location {
+        config.per_location = Some(true);
+    }
     Ok((config, name))
 }
 
@@ -246,6 +251,7 @@ fn run_explore(args: &SweepArgs, mut config: ExploreConfig, name: &str) -> anyho
         ("--theta-loc", args.theta_loc.is_some()),
         ("--sigma", args.sigma.is_some()),
         ("--info-gain", args.info_gain),
+        ("--per-location", args.per_location),
         ("--shard", args.shard.is_some()),
     ] {
         if set {

@@ -1,5 +1,7 @@
 //! The one sweep runner: a sweep says what its parts are, how to run one part
-//! and how to finalise from all parts ([`Sweep`]); [`run_sweep`] and
+//! and how to join all parts into its results ([`Sweep`], implemented by the
+//! experiments), and how to publish them (tables, figures, report: [`Publish`],
+//! implemented by `crate::sweeps`, above the experiments and the reports); [`run_sweep`] and
 //! [`merge_sweep`] do everything around that once, for every sweep: the
 //! options, the claim of the output folder (the folder rule of
 //! [`crate::output`]), the manifest, one atomic part file per finished part,
@@ -20,13 +22,13 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::{Serialize, de::DeserializeOwned};
 
+use crate::check::Check;
 use crate::observer::SweepObserver;
 use crate::output::{
     ClaimMode, FolderContent, OutputDir, Shard, SweepIdentity, claim_output, inspect_folder,
     load_part, read_part, read_ron, write_part, write_ron,
 };
 use crate::pool::build_pool;
-use crate::report::Check;
 use crate::{ExperimentError, Result, error::io_err};
 
 /// How and where a sweep runs (everything that is not the experiment itself).
@@ -201,13 +203,34 @@ pub trait Sweep: Sync {
         observer: &dyn SweepObserver,
     ) -> Result<Self::Part>;
 
-    /// Writes tables, figures and the report of a complete sweep from all its parts.
+    /// Joins every part of a complete sweep (in index order) into its results.
+    fn join(manifest: &Self::Manifest, parts: Vec<Self::Part>) -> Result<Self::Results>;
+}
+
+/// How a complete sweep is published: its tables, figures and report (and the
+/// checks of the paper's findings). Implemented above both the experiments and
+/// the reports (`crate::sweeps`), so an experiment never knows how it is drawn.
+pub trait Publish: Sweep {
+    /// Writes the tables, figures and report of `results` into `out`; returns
+    /// the checks. Appends the time of each step to `phases`.
+    fn publish(
+        out: &OutputDir,
+        manifest: &Self::Manifest,
+        results: &Self::Results,
+        phases: &mut Vec<(&'static str, f64)>,
+    ) -> Result<Vec<Check>>;
+
+    /// [`Sweep::join`], then [`Publish::publish`].
     fn finalise(
         out: &OutputDir,
         manifest: &Self::Manifest,
         parts: Vec<Self::Part>,
         phases: &mut Vec<(&'static str, f64)>,
-    ) -> Result<Finished<Self::Results>>;
+    ) -> Result<Finished<Self::Results>> {
+        let results = Self::join(manifest, parts)?;
+        let checks = Self::publish(out, manifest, &results, phases)?;
+        Ok(Finished { results, checks })
+    }
 }
 
 /// What [`run_sweep`] returns.
@@ -246,7 +269,7 @@ fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
 /// Runs (or resumes, or runs one shard of) `sweep` into `options.out`, whose
 /// manifest is `manifest` (its shard must be `options.shard`). `phases` holds
 /// the preparation steps already timed; the runner appends its own.
-pub fn run_sweep<S: Sweep>(
+pub fn run_sweep<S: Publish>(
     mut sweep: S,
     mut manifest: S::Manifest,
     options: &SweepOptions,
@@ -426,7 +449,7 @@ pub struct MergeOutput<S: Sweep> {
 /// and figures as an unsharded run. `out` follows the folder rule of
 /// [`crate::output`]: it may be absent, empty or hold this very merged sweep;
 /// anything else is refused unless `force` moves it aside.
-pub fn merge_sweep<S: Sweep>(
+pub fn merge_sweep<S: Publish>(
     shards: &[PathBuf],
     out: &Path,
     force: bool,

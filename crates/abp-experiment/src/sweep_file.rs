@@ -14,11 +14,11 @@ use crate::source::parse_config;
 #[allow(clippy::large_enum_variant)] // parsed once per run: the variants' sizes do not matter
 pub enum SweepFile {
     /// A SOLID sweep (paper 000).
-    Solid(crate::solid::config::SolidSweepConfig),
+    Solid(crate::experiments::solid::config::SolidSweepConfig),
     /// The reinforcement-learning sweep (paper 001).
-    Rl(crate::rl::RlSweepConfig),
+    Rl(crate::experiments::rl::RlSweepConfig),
     /// The Barrett-hand exploration sweep (paper 002).
-    Hand(crate::hand::HandSweepConfig),
+    Hand(crate::experiments::hand::HandSweepConfig),
 }
 
 impl SweepFile {
@@ -49,10 +49,13 @@ mod tests {
         };
         assert_eq!(
             c.risk_sweep.ratios,
-            crate::rl::RiskRatios::List(vec![0.1, 0.3])
+            crate::experiments::rl::RiskRatios::List(vec![0.1, 0.3])
         );
         assert_eq!(c.comparison.learners.len(), 2);
-        assert_eq!(c.fixation, crate::rl::FixationSet::Points(vec![4.0, 8.0]));
+        assert_eq!(
+            c.fixation,
+            crate::experiments::rl::FixationSet::Points(vec![4.0, 8.0])
+        );
         assert!(SweepFile::from_ron("Rl(alpha: 1.0)", std::path::Path::new("t.ron")).is_err());
     }
 }

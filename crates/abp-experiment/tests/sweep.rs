@@ -44,7 +44,6 @@ fn a_sweep_writes_every_output_and_resumes() {
     for f in [
         "manifest.ron",
         "results.csv",
-        "per_location.csv",
         "fig5.svg",
         "fig6.svg",
         "fig7.svg",
@@ -52,6 +51,10 @@ fn a_sweep_writes_every_output_and_resumes() {
     ] {
         assert!(out.join(f).exists(), "{f} missing");
     }
+    assert!(
+        !out.join("per_location.csv").exists(),
+        "per_location.csv is written only when asked"
+    );
     let csv = fs::read_to_string(out.join("results.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert_eq!(
@@ -83,6 +86,11 @@ fn shards_merge_into_the_unsharded_result() {
     let tmp = tempfile::tempdir().unwrap();
     let data = tmp.path().join("data");
     dataset(&data);
+    // per_location.csv, asked for, is recorded in each shard's manifest and written by merge.
+    let config = |data: &Path| SolidSweepConfig {
+        per_location: Some(true),
+        ..config(data)
+    };
     let whole =
         run_solid_sweep(&config(&data), &options(&tmp.path().join("whole")), &Silent).unwrap();
     let mut dirs = Vec::new();

@@ -1,9 +1,11 @@
 //! Repository invariants, one test binary: the architecture of
 //! docs/ARCHITECTURE.md against the dependency graph, and the equation tags
-//! cited in code and docs against docs/equations.md.
+//! cited in code and docs against docs/equations.md, and the module layers of
+//! abp-experiment.
 
 mod architecture;
 mod equations;
+mod modules;
 
 use std::path::{Path, PathBuf};
 

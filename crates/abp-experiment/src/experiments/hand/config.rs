@@ -1,0 +1,525 @@
+//! The hand sweep configuration (paper 002 Secs. 2.3-3): a RON file
+//! (`Hand(...)`) that deserializes into [`HandSweepConfig`] and resolves,
+//! against the dataset and the hand simulator, into the checked [`ResolvedHandSweep`].
+
+use abp_core::{ClassSpace, LocationAxis};
+use abp_model::HistogramParams;
+
+/// Histogram regulariser of the hand experiment (its design value; see the table on [`HandSweepConfig`]).
+pub(super) const HAND_EPSILON: f64 = 1e-3;
+use abp_policy::{InfoGainParams, Objective, Unvisited};
+use abp_sim::HandSimParams;
+use serde::{Deserialize, Serialize};
+
+use super::policy::HandPolicy;
+use crate::source::{DatasetSource, parse_config};
+use crate::{ExperimentError, Result};
+use abp_loop::{ActionModelKind as ObjectModel, check_object_set};
+
+/// The shipped configuration (`crates/abp-experiment/configs/hand.ron`).
+const SHIPPED: &str = include_str!("../../../configs/hand.ron");
+
+/// Largest `info_gain.resimulated`: grasps synthesised per (orientation, object).
+pub(crate) const MAX_RESIMULATED: usize = 1000;
+
+/// The belief thresholds of paper 002 ([P002 Eq. 6], Figs. 6-7): `{0, 0.05, ..., 0.95, 0.999}` (21 values).
+pub fn hand_thresholds() -> Vec<f64> {
+    let mut t: Vec<f64> = (0..20).map(|i| f64::from(i) / 20.0).collect();
+    t.push(0.999);
+    t
+}
+
+/// Intrinsic-motivation options ([P002 Eqs. 7-9]; see [`abp_policy::IntrinsicMotivation`]).
+///
+/// | Name | Default | Purpose | Range |
+/// |------|---------|---------|-------|
+/// | `unvisited` | `Novel` | interest of an orientation not yet grasped in the trial | `Novel`, `Ignored`, `Interest(v)` with `v` finite |
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IntrinsicConfig {
+    /// Interest of unvisited orientations.
+    pub unvisited: Unvisited,
+}
+
+/// Information-gain options: the expectation (see [`abp_policy::InfoGainParams`]) and
+/// where the predictor's rows come from.
+///
+/// | Name | Default | Purpose | Range |
+/// |------|---------|---------|-------|
+/// | `objective` | `Entropy` | minimised in expectation | `Entropy`, `BayesRisk` |
+/// | `max_hypotheses` | `6` | objects entering the expectation (6 = all: exact) | `>= 1` |
+/// | `mass_fraction` | `1.0` | stop adding hypotheses at this belief mass | `(0, 1]` |
+/// | `training_rows` | `true` | use the training grasp of every (orientation, object) | bool |
+/// | `resimulated` | `4` | extra grasps per (orientation, object) synthesised by the hand simulator on a stream independent of the test data | `0..=1000`; `training_rows` or `resimulated > 0` |
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InfoGainConfig {
+    /// Quantity minimised in expectation.
+    pub objective: Objective,
+    /// Most hypotheses in the expectation.
+    pub max_hypotheses: usize,
+    /// Belief mass after which no more hypotheses are added.
+    pub mass_fraction: f64,
+    /// Whether the training grasps are predictor rows.
+    pub training_rows: bool,
+    /// Re-simulated grasps per (orientation, object).
+    pub resimulated: usize,
+}
+
+impl Default for InfoGainConfig {
+    fn default() -> Self {
+        Self {
+            objective: Objective::Entropy,
+            max_hypotheses: 6,
+            mass_fraction: 1.0,
+            training_rows: true,
+            resimulated: 4,
+        }
+    }
+}
+
+impl InfoGainConfig {
+    /// The expectation parameters.
+    pub fn params(&self) -> InfoGainParams {
+        InfoGainParams {
+            objective: self.objective,
+            max_hypotheses: self.max_hypotheses,
+            mass_fraction: self.mass_fraction,
+        }
+    }
+}
+
+/// The simulated environment (paper 002 Sec. 3, Figs. 6-7): replay of the test split.
+///
+/// | Name | Default | Purpose | Range |
+/// |------|---------|---------|-------|
+/// | `trials` | `10000` | trials per threshold (object drawn uniformly per trial) | `1..=10^8`, estimated memory <= 8 GiB |
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimulatedConfig {
+    /// Trials per threshold.
+    pub trials: usize,
+}
+
+impl Default for SimulatedConfig {
+    fn default() -> Self {
+        Self { trials: 10_000 }
+    }
+}
+
+/// The closed loop on the live hand simulator (paper 002's "real environment", Figs. 8-9).
+///
+/// | Name | Default | Purpose | Range |
+/// |------|---------|---------|-------|
+/// | `repeats` | `1000` | explorations of every object per policy and threshold | `1..=10^8` |
+/// | `theta` | `None` = the sweep's `theta` | thresholds of the live runs | each in `[0, 1]` |
+/// | `simulator` | `None` = the dataset recipe's `HandSim` parameters (`HandSimParams::default()` for a dataset folder) | the live hand | objects must be the dataset's, every orientation reachable |
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LiveConfig {
+    /// Explorations per object.
+    pub repeats: usize,
+    /// Thresholds (default: the sweep's).
+    pub theta: Option<Vec<f64>>,
+    /// Simulator parameters (default: the recipe's).
+    pub simulator: Option<HandSimParams>,
+}
+
+impl Default for LiveConfig {
+    fn default() -> Self {
+        Self {
+            repeats: 1000,
+            theta: None,
+            simulator: None,
+        }
+    }
+}
+
+/// The hand sweep of paper 002 as written in a RON file (`Hand(...)`); every field is optional.
+///
+/// | Name | Default | Purpose | Range |
+/// |------|---------|---------|-------|
+/// | `dataset` | `Builtin("hand-6")` | hand data set (one `orientation` axis in deg) | builtin name or `Dir("path")` |
+/// | `model` | `(epsilon: 1e-3)` (100 bins, per-channel) | histograms, [P002 Eqs. 2-3]; the hand experiment was designed with `epsilon = 1e-3` before the library default became `1e-10` (with `1e-10` intrinsic motivation's lead over random at 0.999 shrinks below 2 SE; see `docs/experiments.md`) | see `abp-model` |
+/// | `object_model` | `PerOrientation` | score a grasp with the (orientation, object) histograms at the known orientation, or `PerObject` (orientations pooled) | `PerOrientation`, `PerObject` |
+/// | `theta` | `[0, 0.05, ..., 0.95, 0.999]` | belief thresholds, [P002 Eq. 6] | each in `[0, 1]`, non-empty |
+/// | `policies` | `[Random, Intrinsic, InfoGain]` | exploration policies compared | non-empty, distinct |
+/// | `initial_deg` | `[0, 120, 240]` | initial exploration: wrist orientations of the first grasps of every trial | distinct dataset orientations the hand can reach, at most the number of orientations |
+/// | `stop_in_initial` | `false` | whether [P002 Eq. 6] may stop the trial during the initial exploration | bool |
+/// | `max_contacts` | `30` (the number of orientations) | contact cap per trial | `>= 1` and `>=` the initial exploration |
+/// | `seed` | `1` | run seed | any `u64` |
+/// | `intrinsic` | see [`IntrinsicConfig`] | [P002 Eqs. 7-9] | |
+/// | `info_gain` | see [`InfoGainConfig`] | information gain | |
+/// | `simulated` | see [`SimulatedConfig`] | Figs. 6-7 | |
+/// | `live` | see [`LiveConfig`] | Figs. 8-9 | |
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HandSweepConfig {
+    /// Hand data set.
+    pub dataset: DatasetSource,
+    /// Histogram options.
+    pub model: HistogramParams,
+    /// Which histograms score a grasp.
+    pub object_model: ObjectModel,
+    /// Belief thresholds.
+    pub theta: Vec<f64>,
+    /// Policies compared.
+    pub policies: Vec<HandPolicy>,
+    /// Initial exploration, wrist orientations in degrees.
+    pub initial_deg: Vec<f64>,
+    /// Whether the stop rule applies during the initial exploration.
+    pub stop_in_initial: bool,
+    /// Contact cap per trial.
+    pub max_contacts: u32,
+    /// Run seed.
+    pub seed: u64,
+    /// Intrinsic-motivation options.
+    pub intrinsic: IntrinsicConfig,
+    /// Information-gain options.
+    pub info_gain: InfoGainConfig,
+    /// The simulated (replay) environment.
+    pub simulated: SimulatedConfig,
+    /// The live simulator environment.
+    pub live: LiveConfig,
+}
+
+impl Default for HandSweepConfig {
+    fn default() -> Self {
+        Self {
+            dataset: DatasetSource::Builtin("hand-6".into()),
+            model: HistogramParams {
+                epsilon: HAND_EPSILON,
+                ..HistogramParams::default()
+            },
+            object_model: ObjectModel::default(),
+            theta: hand_thresholds(),
+            policies: vec![
+                HandPolicy::Random,
+                HandPolicy::Intrinsic,
+                HandPolicy::InfoGain,
+            ],
+            initial_deg: vec![0.0, 120.0, 240.0],
+            stop_in_initial: false,
+            max_contacts: 30,
+            seed: 1,
+            intrinsic: IntrinsicConfig::default(),
+            info_gain: InfoGainConfig::default(),
+            simulated: SimulatedConfig::default(),
+            live: LiveConfig::default(),
+        }
+    }
+}
+
+/// A hand sweep with every default applied and every value checked.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResolvedHandSweep {
+    /// Hand data set.
+    pub dataset: DatasetSource,
+    /// Histogram options.
+    pub model: HistogramParams,
+    /// Which histograms score a grasp.
+    pub object_model: ObjectModel,
+    /// Belief thresholds, ascending, distinct.
+    pub theta: Vec<f64>,
+    /// Policies, in run order.
+    pub policies: Vec<HandPolicy>,
+    /// Initial exploration as orientation classes (actions).
+    pub initial: Vec<usize>,
+    /// Initial exploration in degrees.
+    pub initial_deg: Vec<f64>,
+    /// Whether the stop rule applies during the initial exploration.
+    pub stop_in_initial: bool,
+    /// Contact cap per trial.
+    pub max_contacts: u32,
+    /// Run seed.
+    pub seed: u64,
+    /// Interest of unvisited orientations (intrinsic motivation).
+    pub unvisited: Unvisited,
+    /// Information-gain options.
+    pub info_gain: InfoGainConfig,
+    /// Trials per threshold in the simulated environment.
+    pub trials: usize,
+    /// Live explorations per object, policy and threshold.
+    pub live_repeats: usize,
+    /// Live thresholds, ascending, distinct.
+    pub live_theta: Vec<f64>,
+    /// The live hand simulator.
+    pub live_simulator: HandSimParams,
+}
+
+impl ResolvedHandSweep {
+    /// Contacts before the stop rule of [P002 Eq. 6] applies.
+    pub fn min_contacts(&self) -> u32 {
+        if self.stop_in_initial {
+            1
+        } else {
+            self.initial.len().max(1) as u32
+        }
+    }
+}
+
+fn invalid(field: &'static str, reason: impl Into<String>) -> ExperimentError {
+    ExperimentError::InvalidConfig {
+        field,
+        reason: reason.into(),
+    }
+}
+
+fn check_thresholds(field: &'static str, list: &[f64]) -> Result<Vec<f64>> {
+    if list.is_empty() {
+        return Err(invalid(field, "must not be empty"));
+    }
+    if let Some(v) = list
+        .iter()
+        .find(|v| !(v.is_finite() && (0.0..=1.0).contains(*v)))
+    {
+        return Err(invalid(field, format!("{v} is outside [0, 1]")));
+    }
+    let mut v = list.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    Ok(v)
+}
+
+/// The orientation axis of a hand data set: exactly one location axis, in degrees.
+pub fn orientation_axis(space: &ClassSpace) -> Result<&LocationAxis> {
+    match space.location().axes() {
+        [axis] if axis.unit == "deg" => Ok(axis),
+        [axis] => Err(invalid(
+            "dataset",
+            format!(
+                "a hand data set has one orientation axis in `deg`, but axis `{}` is in `{}`",
+                axis.name, axis.unit
+            ),
+        )),
+        axes => Err(invalid(
+            "dataset",
+            format!(
+                "a hand data set has exactly one location axis (the wrist orientation), found {}",
+                axes.len()
+            ),
+        )),
+    }
+}
+
+/// Checks an initial exploration given in degrees and returns its orientation classes.
+///
+/// Errors (field `initial_deg`): more entries than orientations, an entry outside
+/// `wrist` (an orientation the hand cannot reach, `wrist_name` says which hand), an
+/// entry that is not one of the data set's orientations, or an orientation named twice.
+pub fn initial_classes(
+    axis: &LocationAxis,
+    initial_deg: &[f64],
+    wrists: &[(&str, f64, f64)],
+) -> Result<Vec<usize>> {
+    const FIELD: &str = "initial_deg";
+    if initial_deg.len() > axis.classes {
+        return Err(invalid(
+            FIELD,
+            format!(
+                "has {} orientations but only {} orientations are available",
+                initial_deg.len(),
+                axis.classes
+            ),
+        ));
+    }
+    let mut classes = Vec::with_capacity(initial_deg.len());
+    for &deg in initial_deg {
+        for &(hand, lo, hi) in wrists {
+            if !(deg.is_finite() && deg >= lo && deg <= hi) {
+                return Err(invalid(
+                    FIELD,
+                    format!(
+                        "the {hand} cannot reach orientation {deg} deg (wrist range [{lo}, {hi}] deg)"
+                    ),
+                ));
+            }
+        }
+        let class = axis
+            .class_of(deg)
+            .filter(|&c| (axis.value(c) - deg).abs() <= 1e-6 * axis.step);
+        let Some(class) = class else {
+            return Err(invalid(
+                FIELD,
+                format!(
+                    "{deg} deg is not one of the data set's orientations ({} to {} deg every {} deg)",
+                    axis.value(0),
+                    axis.value(axis.classes - 1),
+                    axis.step
+                ),
+            ));
+        };
+        if classes.contains(&class) {
+            return Err(invalid(FIELD, format!("names orientation {deg} deg twice")));
+        }
+        classes.push(class);
+    }
+    Ok(classes)
+}
+
+impl HandSweepConfig {
+    /// The shipped configuration (`configs/hand.ron`).
+    pub fn shipped() -> Result<Self> {
+        // The file's one variant: `Hand(...)`, as a sweep file writes it.
+        #[derive(Deserialize)]
+        enum Shipped {
+            Hand(HandSweepConfig),
+        }
+        let Shipped::Hand(c) = parse_config(SHIPPED, std::path::Path::new("configs/hand.ron"))?;
+        Ok(c)
+    }
+
+    /// Applies defaults and checks every value against the data set's class space
+    /// `space`; `recipe_simulator` is the hand simulator the data set was built
+    /// with, when known (the default live simulator).
+    pub fn resolve(
+        &self,
+        space: &ClassSpace,
+        recipe_simulator: Option<&HandSimParams>,
+    ) -> Result<ResolvedHandSweep> {
+        self.model.check()?;
+        let axis = orientation_axis(space)?;
+        let theta = check_thresholds("theta", &self.theta)?;
+        if self.policies.is_empty() {
+            return Err(invalid("policies", "must not be empty"));
+        }
+        for (k, p) in self.policies.iter().enumerate() {
+            if self.policies[..k].contains(p) {
+                return Err(invalid("policies", format!("names {} twice", p.name())));
+            }
+        }
+        let live_simulator = match (&self.live.simulator, recipe_simulator) {
+            (Some(p), _) => p.clone(),
+            (None, Some(p)) => p.clone(),
+            (None, None) => HandSimParams::default(),
+        };
+        live_simulator.check()?;
+        let sim_labels: Vec<String> = live_simulator
+            .objects
+            .iter()
+            .map(|o| o.label.clone())
+            .collect();
+        check_object_set(
+            &space.identity().labels,
+            &sim_labels,
+            "the live hand simulator",
+        )?;
+        let replay_hi = axis.origin + axis.span();
+        let (sim_lo, sim_hi) = (live_simulator.wrist_min_deg, live_simulator.wrist_max_deg);
+        if let Some(c) = (0..axis.classes).find(|&c| {
+            let v = axis.value(c);
+            v < sim_lo || v > sim_hi
+        }) {
+            return Err(invalid(
+                "live.simulator",
+                format!(
+                    "the live hand simulator cannot reach orientation {} deg of the data set (wrist range [{sim_lo}, {sim_hi}] deg)",
+                    axis.value(c)
+                ),
+            ));
+        }
+        let initial = initial_classes(
+            axis,
+            &self.initial_deg,
+            &[
+                ("replayed hand", axis.origin, replay_hi),
+                ("live hand simulator", sim_lo, sim_hi),
+            ],
+        )?;
+        if self.max_contacts == 0 {
+            return Err(invalid("max_contacts", "must be at least 1"));
+        }
+        if (self.max_contacts as usize) < initial.len() {
+            return Err(invalid(
+                "max_contacts",
+                format!(
+                    "{} is shorter than the initial exploration ({} grasps)",
+                    self.max_contacts,
+                    initial.len()
+                ),
+            ));
+        }
+        if let Unvisited::Interest(v) = self.intrinsic.unvisited
+            && !v.is_finite()
+        {
+            return Err(invalid(
+                "intrinsic.unvisited",
+                format!("interest {v} must be finite"),
+            ));
+        }
+        self.info_gain.params().check()?;
+        if !self.info_gain.training_rows && self.info_gain.resimulated == 0 {
+            return Err(invalid(
+                "info_gain",
+                "the predictor needs rows: set training_rows: true or resimulated > 0",
+            ));
+        }
+        if self.info_gain.resimulated > MAX_RESIMULATED {
+            return Err(invalid(
+                "info_gain.resimulated",
+                format!(
+                    "{} is outside 0..={MAX_RESIMULATED} grasps per class",
+                    self.info_gain.resimulated
+                ),
+            ));
+        }
+        crate::limits::check_count(
+            "simulated.trials",
+            self.simulated.trials,
+            crate::limits::MAX_TRIALS,
+        )?;
+        crate::limits::check_count("live.repeats", self.live.repeats, crate::limits::MAX_TRIALS)?;
+        // Every trial's outcome (one decision per threshold) is held until its part is
+        // summarised: at most 96 bytes plus one decision per threshold.
+        let per_trial = 96 + theta.len() as u128 * std::mem::size_of::<crate::Decision>() as u128;
+        crate::limits::check_memory(
+            "simulated.trials",
+            self.simulated.trials as u128 * per_trial,
+            &format!("{} trials x {per_trial} bytes", self.simulated.trials),
+        )?;
+        let live_theta = match &self.live.theta {
+            Some(t) => check_thresholds("live.theta", t)?,
+            None => theta.clone(),
+        };
+        Ok(ResolvedHandSweep {
+            dataset: self.dataset.clone(),
+            model: self.model,
+            object_model: self.object_model,
+            theta,
+            policies: self.policies.clone(),
+            initial_deg: initial.iter().map(|&c| axis.value(c)).collect(),
+            initial,
+            stop_in_initial: self.stop_in_initial,
+            max_contacts: self.max_contacts,
+            seed: self.seed,
+            unvisited: self.intrinsic.unvisited,
+            info_gain: self.info_gain.clone(),
+            trials: self.simulated.trials,
+            live_repeats: self.live.repeats,
+            live_theta,
+            live_simulator,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thresholds_are_the_papers() {
+        let t = hand_thresholds();
+        assert_eq!(t.len(), 21);
+        assert_eq!((t[0], t[1], t[19], t[20]), (0.0, 0.05, 0.95, 0.999));
+        assert_eq!(t[7], 0.35);
+    }
+
+    #[test]
+    fn shipped_config_parses_and_equals_the_defaults() {
+        assert_eq!(
+            HandSweepConfig::shipped().unwrap(),
+            HandSweepConfig::default()
+        );
+    }
+}
