@@ -1,7 +1,6 @@
 //! The JSON-lines protocol (version [`PROTOCOL_VERSION`]; `docs/bridge.md`): one
 //! request object per line in, one reply object per line out, in order.
 
-use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use abp_core::{ContactRef, LocationAxis};
@@ -13,8 +12,10 @@ use serde_json::value::RawValue;
 use crate::spec::{AnySession, AnyStep, PolicyKind, SessionSpec};
 use crate::{BridgeError, Result, Served};
 
+mod message;
 mod tap;
-use tap::parse_tap;
+use message::Message;
+use tap::TapShape;
 
 /// The protocol name `hello` replies with.
 pub const PROTOCOL_NAME: &str = "abp-bridge";
@@ -22,55 +23,6 @@ pub const PROTOCOL_NAME: &str = "abp-bridge";
 pub const PROTOCOL_VERSION: u64 = 1;
 /// Most sessions one connection may hold at once.
 pub const MAX_SESSIONS: usize = 256;
-
-/// The fields of one request, each still unparsed JSON text.
-struct Message<'a> {
-    fields: BTreeMap<Cow<'a, str>, &'a RawValue>,
-}
-
-impl<'a> Message<'a> {
-    fn parse(line: &'a [u8]) -> Result<Self> {
-        let fields = serde_json::from_slice(line).map_err(|e| BridgeError::NotJson {
-            reason: e.to_string(),
-        })?;
-        Ok(Self { fields })
-    }
-
-    fn raw(&self, name: &str) -> Option<&'a RawValue> {
-        self.fields.get(name).copied()
-    }
-
-    /// Field `name` parsed as `T`, `None` when absent or `null`.
-    fn get<T: Deserialize<'a>>(&self, name: &str) -> Result<Option<T>> {
-        match self.raw(name) {
-            None => Ok(None),
-            Some(raw) if raw.get() == "null" => Ok(None),
-            Some(raw) => serde_json::from_str(raw.get())
-                .map(Some)
-                .map_err(|e| BridgeError::field(name, strip_position(&e))),
-        }
-    }
-
-    fn req<T: Deserialize<'a>>(&self, name: &str) -> Result<T> {
-        self.get(name)?
-            .ok_or_else(|| BridgeError::field(name, "missing"))
-    }
-
-    /// Errors naming the first field not in `allowed`.
-    fn only(&self, op: &str, allowed: &[&str]) -> Result<()> {
-        match self
-            .fields
-            .keys()
-            .find(|k| !allowed.contains(&k.as_ref()) && !["op", "id"].contains(&k.as_ref()))
-        {
-            Some(k) => Err(BridgeError::field(
-                k.as_ref(),
-                format!("unknown field for `{op}`; it takes {}", allowed.join(", ")),
-            )),
-            None => Ok(()),
-        }
-    }
-}
 
 /// serde_json's message without its `at line 1 column N` suffix (one line per message).
 fn strip_position(e: &serde_json::Error) -> String {
@@ -151,6 +103,7 @@ pub struct Connection<'s> {
     greeted: bool,
     sessions: BTreeMap<String, AnySession>,
     tap: Vec<f64>,
+    tap_shape: TapShape,
     row: Vec<f64>,
 }
 
@@ -162,6 +115,7 @@ impl<'s> Connection<'s> {
             greeted: false,
             sessions: BTreeMap::new(),
             tap: Vec::new(),
+            tap_shape: TapShape::default(),
             row: Vec::new(),
         }
     }
@@ -170,7 +124,7 @@ impl<'s> Connection<'s> {
     /// line (with its newline) to `out`. A bad message gets an `error` reply; the
     /// connection and its sessions carry on.
     pub fn handle(&mut self, line: &[u8], out: &mut Vec<u8>) -> Control {
-        let msg = match Message::parse(line) {
+        let msg = match Message::parse(line, &mut self.tap, &mut self.tap_shape) {
             Ok(m) => m,
             Err(e) => {
                 write_error(out, None, None, &e);
@@ -179,7 +133,7 @@ impl<'s> Connection<'s> {
         };
         let id = msg.raw("id");
         let start = out.len();
-        match self.dispatch(&msg, id, out) {
+        let control = match self.dispatch(&msg, id, out) {
             Ok(control) => control,
             Err(e) => {
                 out.truncate(start);
@@ -187,7 +141,9 @@ impl<'s> Connection<'s> {
                 write_error(out, id, session.as_deref(), &e);
                 Control::Continue
             }
-        }
+        };
+        msg.recycle(&mut self.tap_shape);
+        control
     }
 
     fn dispatch(
@@ -272,7 +228,7 @@ impl<'s> Connection<'s> {
                 }
                 let step = if has_tap {
                     let (samples, channels) = session.contact_shape();
-                    parse_tap(msg.raw("tap"), samples, channels, &mut self.tap)?;
+                    msg.tap(samples, channels, &mut self.tap)?;
                     let contact = ContactRef::new(samples, channels, &self.tap)
                         .map_err(|e| BridgeError::field("tap", e.to_string()))?;
                     session.observe(contact)?

@@ -101,11 +101,14 @@ def main():
             sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
             f = sock.makefile("rwb")
 
+            resets = [0]
+
             def send(line):
                 f.write(line)
                 f.flush()
                 reply = f.readline()
                 if b'"done":true' in reply:  # a decided session starts a new trial
+                    resets[0] += 1
                     f.write(b'{"op":"reset","session":"s"}\n')
                     f.flush()
                     f.readline()
@@ -115,8 +118,12 @@ def main():
             send(b'{"op":"configure","session":"s","policy":"passive","theta_id":0.999999,"max_contacts":1000000}\n')
             lines = [(json.dumps({"op": "contact", "session": "s", "tap": taps[k].tolist()}) + "\n").encode() for k in range(n)]
             assert json.loads(send(lines[0]))["op"] == "step"
+            resets[0] = 0
             per = timed(lambda: [send(l) for l in lines], args.repeats)
-            print("3. bridge round trip over loopback TCP (1,000 classes, Python client incl. its JSON):",
+            # A decided trial costs one more (short) round trip, the `reset`.
+            msgs = n + resets[0] / args.repeats
+            print("3. bridge round trip over loopback TCP (1,000 classes, Python client incl. its JSON),"
+                  f" per contact ({msgs / n:.2f} messages per contact with the resets):",
                   fmt([x / n for x in per], 1e6, "us"))
             print("   contacts per second from one client:", fmt([n / x for x in per], 1, "/s"))
         finally:

@@ -41,6 +41,56 @@ pub(crate) fn contiguous<'py, T: Element>(
         .map_err(|e| PyAbpError::arg(argument, e.to_string()))?)
 }
 
+/// The values of `obj` (a `[taps, samples, channels]`-like array) as an owned `f64`
+/// vector in C order, with its shape: the copy a `ContactSet` needs, made in one pass.
+///
+/// A C-contiguous float64 or float32 numpy array is read in place (float32 widened
+/// exactly) on all threads, block by block, so numpy makes no intermediate array;
+/// anything else goes through [`contiguous`] first.
+pub(crate) fn owned_f64(
+    obj: &Bound<'_, PyAny>,
+    argument: &str,
+) -> PyResult<(Vec<f64>, Vec<usize>)> {
+    if let Ok(array) = obj.cast::<PyArrayDyn<f32>>()
+        && array.is_c_contiguous()
+        && let Ok(view) = array.try_readonly()
+    {
+        let shape = view.shape().to_vec();
+        let xs = values(&view, argument)?;
+        return Ok((obj.py().detach(|| widen(xs)), shape));
+    }
+    let view = contiguous::<f64>(obj, argument, "float64")?;
+    let shape = view.shape().to_vec();
+    let xs = values(&view, argument)?;
+    Ok((obj.py().detach(|| widen(xs)), shape))
+}
+
+/// `xs` widened to `f64` into a new vector, the halves of large inputs on two threads
+/// (a plain copy for `f64`: the same values for any thread count).
+fn widen<T: Copy + Into<f64> + Sync>(xs: &[T]) -> Vec<f64> {
+    const PARALLEL_FROM: usize = 1 << 20;
+    // Zeroed pages from the allocator (not touched here): each thread faults in its part.
+    let mut out = vec![0.0; xs.len()];
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if xs.len() < PARALLEL_FROM || threads == 1 {
+        fill(&mut out, xs);
+    } else {
+        let per = xs.len().div_ceil(threads);
+        std::thread::scope(|scope| {
+            for (o, x) in out.chunks_mut(per).zip(xs.chunks(per)) {
+                scope.spawn(move || fill(o, x));
+            }
+        });
+    }
+    out
+}
+
+fn fill<T: Copy + Into<f64>>(out: &mut [f64], xs: &[T]) {
+    for (o, &x) in out.iter_mut().zip(xs) {
+        *o = x.into();
+    }
+}
+
 /// The values of a C-contiguous view (always available for views made by [`contiguous`]).
 pub(crate) fn values<'a, T: Element>(
     view: &'a PyReadonlyArrayDyn<'_, T>,

@@ -9,7 +9,7 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::arrays::{check_rank, contiguous, values};
+use crate::arrays::{check_rank, contiguous, owned_f64, values};
 use crate::dataset::{PyDataset, axes_tuples};
 use crate::error::PyAbpError;
 
@@ -122,19 +122,13 @@ impl PyModel {
             self.check_shape(data.test.samples(), data.test.channels(), "taps")?;
             py.detach(move || model.likelihood_matrix(&data.test))
         } else {
-            let view = contiguous::<f64>(taps, "taps", "float64")?;
-            let shape = view.shape();
-            check_rank(shape, 3, "taps", "[taps, samples, channels]")?;
+            // ContactSet owns its values: one copy (the model has no borrowed batch API),
+            // straight from a float64 or float32 array, on all threads.
+            let (values, shape) = owned_f64(taps, "taps")?;
+            check_rank(&shape, 3, "taps", "[taps, samples, channels]")?;
             self.check_shape(shape[1], shape[2], "taps")?;
-            // ContactSet owns its values: one copy (the model has no borrowed batch API).
-            let set = ContactSet::new(
-                shape[1],
-                shape[2],
-                values(&view, "taps")?.to_vec(),
-                vec![JointClass(0); shape[0]],
-            )
-            .map_err(|e| PyAbpError::arg("taps", e.to_string()))?;
-            drop(view);
+            let set = ContactSet::new(shape[1], shape[2], values, vec![JointClass(0); shape[0]])
+                .map_err(|e| PyAbpError::arg("taps", e.to_string()))?;
             py.detach(move || model.likelihood_matrix(&set))
         }
         .map_err(PyAbpError::from)?;

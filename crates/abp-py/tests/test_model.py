@@ -40,6 +40,24 @@ def test_single_contact_rows_match_the_matrix(dataset, model):
     np.testing.assert_array_equal(model.log_likelihood(strided), model.log_likelihood(tap))
 
 
+def test_matrix_reads_float32_strided_and_list_taps(dataset, model):
+    """float32 arrays are read in place (widened exactly); other layouts are converted."""
+    taps = dataset.test_taps[:40]
+    narrow = taps.astype(np.float32)
+    np.testing.assert_array_equal(
+        model.log_likelihood_matrix(narrow), model.log_likelihood_matrix(narrow.astype(np.float64)))
+    strided = np.repeat(taps, 2, axis=0)[::2]
+    assert not strided.flags.c_contiguous
+    np.testing.assert_array_equal(model.log_likelihood_matrix(strided), model.log_likelihood_matrix(taps))
+    np.testing.assert_array_equal(model.log_likelihood_matrix(taps[:3].tolist()), model.log_likelihood_matrix(taps[:3]))
+    bad = narrow.copy()
+    bad[5, 2, 1] = np.nan
+    with pytest.raises(abp.AbpError, match="taps"):
+        model.log_likelihood_matrix(bad)
+    with pytest.raises(abp.AbpError, match="taps"):
+        model.log_likelihood_matrix(narrow[:, :, :-1].copy())
+
+
 def test_the_model_decides_the_synthetic_classes(dataset, model):
     """Separable classes: most test taps' MAP joint class is their own."""
     matrix = model.log_likelihood_matrix(dataset.test_taps)

@@ -106,6 +106,40 @@ impl<'de> serde::de::Visitor<'de> for SampleSeed<'_> {
     }
 }
 
+/// The sample lengths of a tap parsed before its session (and so its shape) was known.
+#[derive(Debug, Default)]
+pub(super) struct TapShape {
+    /// Numbers in each sample, in order.
+    pub(super) lengths: Vec<usize>,
+}
+
+/// Errors unless `shape` is `samples x channels`, with the messages of [`parse_tap`]
+/// (the first sample with the wrong number of channels, then the number of samples).
+pub(super) fn check_tap_shape(shape: &TapShape, samples: usize, channels: usize) -> Result<()> {
+    if let Some((index, &found)) = shape
+        .lengths
+        .iter()
+        .take(samples)
+        .enumerate()
+        .find(|&(_, &n)| n != channels)
+    {
+        return Err(BridgeError::field(
+            "tap",
+            format!("sample {index} has {found} channels, the model expects {channels}"),
+        ));
+    }
+    if shape.lengths.len() != samples {
+        return Err(BridgeError::field(
+            "tap",
+            format!(
+                "has {} samples, the model expects {samples} (x {channels} channels)",
+                shape.lengths.len()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 pub(super) fn parse_tap(
     raw: Option<&RawValue>,
     samples: usize,
