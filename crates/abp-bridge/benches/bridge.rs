@@ -55,6 +55,14 @@ fn benches(c: &mut Criterion) {
         r#"{{"op":"contact","session":"s","tap":{}}}"#,
         serde_json::to_string(&tap).unwrap()
     );
+    // The timed message must be a real step, not an error reply.
+    out.clear();
+    conn.handle(line.as_bytes(), &mut out);
+    assert!(
+        out.starts_with(br#"{"op":"step""#),
+        "{}",
+        String::from_utf8_lossy(&out)
+    );
     c.bench_function("bridge contact message, 1k classes, 50 x 12 tap", |b| {
         b.iter(|| {
             out.clear();
