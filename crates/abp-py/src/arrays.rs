@@ -45,7 +45,7 @@ pub(crate) fn contiguous<'py, T: Element>(
 /// vector in C order, with its shape: the copy a `ContactSet` needs, made in one pass.
 ///
 /// A C-contiguous float64 or float32 numpy array is read in place (float32 widened
-/// exactly) on all threads, block by block, so numpy makes no intermediate array;
+/// exactly), one contiguous part per thread, so numpy makes no intermediate array;
 /// anything else goes through [`contiguous`] first.
 pub(crate) fn owned_f64(
     obj: &Bound<'_, PyAny>,
@@ -65,8 +65,9 @@ pub(crate) fn owned_f64(
     Ok((obj.py().detach(|| widen(xs)), shape))
 }
 
-/// `xs` widened to `f64` into a new vector, the halves of large inputs on two threads
-/// (a plain copy for `f64`: the same values for any thread count).
+/// `xs` widened to `f64` into a new vector, large inputs split into one contiguous
+/// part per available thread (a plain copy for `f64`: the same values for any
+/// thread count).
 fn widen<T: Copy + Into<f64> + Sync>(xs: &[T]) -> Vec<f64> {
     const PARALLEL_FROM: usize = 1 << 20;
     // Zeroed pages from the allocator (not touched here): each thread faults in its part.
