@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use abp_experiment::config::{DatasetSource, SolidSweepConfig, SweepFile};
-use abp_experiment::explore::{ExploreConfig, run_explore as run_explore_sweep};
+use abp_experiment::explore::{ExploreConfig, run_explore_threads};
 use abp_experiment::hand::{HandSweepConfig, merge_hand, run_hand_sweep};
 use abp_experiment::output::{FolderContent, Shard, inspect_folder};
 use abp_experiment::report::checks_text;
@@ -277,7 +277,7 @@ fn run_explore(args: &SweepArgs, mut config: ExploreConfig, name: &str) -> anyho
         &out,
         args.force,
     )?;
-    let outcome = run_explore_sweep(&config, &workspace_root(), &out)?;
+    let outcome = run_explore_threads(&config, &workspace_root(), &out, args.threads)?;
     drop(lock);
     println!(
         "Monte Carlo {:.2} s ({} policies; target <= 10 s for 3 policies x 4 thresholds x 5,000 trials)",

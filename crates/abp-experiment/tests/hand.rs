@@ -24,9 +24,9 @@ pub(crate) fn small_config() -> HandSweepConfig {
         ..HandSweepConfig::default()
     };
     c.simulated.trials = 120;
-    c.live.repeats = 3;
-    c.live.theta = Some(vec![0.5, 0.999]);
-    c.info_gain.resimulated = 1;
+    c.live.options_mut().repeats = 3;
+    c.live.options_mut().theta = Some(vec![0.5, 0.999]);
+    c.info_gain.resimulated = Some(1);
     c
 }
 
@@ -118,7 +118,7 @@ fn one_episode_serves_every_threshold_exactly_when_the_policy_ignores_it() {
     let prepared = prepare_hand(&config, root.path()).unwrap();
     let setup = hand_setup(&prepared, Some(hand_predictor(&prepared).unwrap()));
     let theta = &prepared.config.theta;
-    let live = LiveHand::new(&prepared.config.live_simulator).unwrap();
+    let live = LiveHand::new(prepared.config.live_simulator.as_ref().unwrap()).unwrap();
     for policy in [HandPolicy::Random, HandPolicy::InfoGain] {
         let shared = run_simulated(&setup, &prepared.split, policy, theta, 150, &Silent).unwrap();
         let shared_live = run_live(&setup, &live, policy, theta, 2, &Silent).unwrap();
@@ -168,33 +168,35 @@ fn resolve_err(config: &HandSweepConfig) -> String {
 #[test]
 fn bad_initial_explorations_are_rejected_naming_what_is_wrong() {
     let mut c = small_config();
-    c.initial_deg = (0..31).map(|k| f64::from(k) * 12.0).collect();
+    c.initial = (0..31).map(|k| f64::from(k) * 12.0).collect();
     let e = resolve_err(&c);
     assert!(
-        e.contains("initial_deg") && e.contains("31 orientations") && e.contains("only 30"),
+        e.contains("`initial`")
+            && e.contains("31 values of `orientation`")
+            && e.contains("only 30"),
         "{e}"
     );
-    c.initial_deg = vec![0.0, 400.0];
+    c.initial = vec![0.0, 400.0];
     let e = resolve_err(&c);
     assert!(
         e.contains("cannot reach orientation 400 deg") && e.contains("[0, 360]"),
         "{e}"
     );
-    c.initial_deg = vec![-12.0];
+    c.initial = vec![-12.0];
     let e = resolve_err(&c);
     assert!(e.contains("cannot reach orientation -12 deg"), "{e}");
-    c.initial_deg = vec![5.0];
+    c.initial = vec![5.0];
     let e = resolve_err(&c);
     assert!(
-        e.contains("5 deg is not one of the data set's orientations"),
+        e.contains("5 deg is not one of the data set's values of `orientation`"),
         "{e}"
     );
-    c.initial_deg = vec![24.0, 24.0];
+    c.initial = vec![24.0, 24.0];
     let e = resolve_err(&c);
     assert!(e.contains("twice"), "{e}");
     // A live hand whose wrist stops at 180 degrees cannot reach 240 degrees.
     let mut c = small_config();
-    c.live.simulator = Some(HandSimParams {
+    c.live.options_mut().simulator = Some(HandSimParams {
         wrist_max_deg: 180.0,
         ..HandSimParams::default()
     });
@@ -212,7 +214,7 @@ fn bad_initial_explorations_are_rejected_naming_what_is_wrong() {
     assert!(resolve_err(&c).contains("twice"));
     let mut c = small_config();
     c.info_gain.training_rows = false;
-    c.info_gain.resimulated = 0;
+    c.info_gain.resimulated = Some(0);
     assert!(resolve_err(&c).contains("info_gain"));
 }
 
@@ -222,7 +224,7 @@ fn a_model_and_test_data_with_different_objects_are_rejected() {
     let mut c = small_config();
     let mut sim = HandSimParams::default();
     sim.objects[3].label = "green ball".into();
-    c.live.simulator = Some(sim.clone());
+    c.live.options_mut().simulator = Some(sim.clone());
     let e = resolve_err(&c);
     assert!(
         e.contains("different object set")

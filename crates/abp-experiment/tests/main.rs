@@ -6,6 +6,7 @@ mod common;
 mod dataset_report;
 mod evidence;
 mod hand;
+mod hand_any_dataset;
 mod montecarlo;
 mod output_folder;
 mod rl;

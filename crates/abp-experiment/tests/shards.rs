@@ -149,7 +149,7 @@ fn hand_shards_merge_into_the_unsharded_run_and_a_killed_run_resumes() {
     let tmp = tempfile::tempdir().unwrap();
     let mut config = crate::hand::small_config();
     config.simulated.trials = 40;
-    config.live.repeats = 1;
+    config.live.options_mut().repeats = 1;
     let base = options(&tmp.path().join("whole"), tmp.path(), 2);
     let whole = run_hand_sweep(&config, &base, &Silent).unwrap();
     let n_parts = fs::read_dir(base.out.join("parts")).unwrap().count();

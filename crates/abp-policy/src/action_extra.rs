@@ -12,6 +12,7 @@ use abp_filter::Belief;
 use rand::{Rng, RngExt};
 
 use crate::intrinsic::max_identity_marginal;
+use crate::untaken::UntakenRanking;
 use crate::{ActionPolicy, InfoGainActions, InitialExploration, Result};
 
 /// Information gain without repeats inside a trial.
@@ -33,7 +34,7 @@ pub struct InfoGainSpread {
     inner: InfoGainActions,
     initial: InitialExploration,
     step: usize,
-    taken: Vec<bool>,
+    untaken: UntakenRanking,
 }
 
 impl InfoGainSpread {
@@ -51,7 +52,7 @@ impl InfoGainSpread {
             inner,
             initial,
             step: 0,
-            taken: vec![false; n],
+            untaken: UntakenRanking::new(n),
         })
     }
 }
@@ -62,7 +63,7 @@ impl ActionPolicy for InfoGainSpread {
     }
 
     fn n_actions(&self) -> usize {
-        self.taken.len()
+        self.untaken.n_actions()
     }
 
     fn choose(&mut self, belief: &Belief, _rng: &mut dyn Rng) -> Result<usize> {
@@ -71,31 +72,20 @@ impl ActionPolicy for InfoGainSpread {
         if let Some(a) = self.initial.at(step) {
             return Ok(a);
         }
-        if self.taken.iter().all(|&t| t) {
-            self.taken.fill(false);
-        }
-        let mut best = (usize::MAX, f64::INFINITY);
-        for a in 0..self.taken.len() {
-            if self.taken[a] {
-                continue;
-            }
-            let e = self.inner.expected_objective(belief, a)?;
-            if best.0 == usize::MAX || e < best.1 {
-                best = (a, e);
-            }
-        }
-        Ok(best.0)
+        let inner = &mut self.inner;
+        let best = self
+            .untaken
+            .best(1, |a| inner.expected_objective(belief, a))?;
+        Ok(best[0].1)
     }
 
     fn observe(&mut self, action: usize, _belief: &Belief) -> Result<()> {
-        crate::exploration::check_action("observed action", action, self.taken.len())?;
-        self.taken[action] = true;
-        Ok(())
+        self.untaken.mark(action)
     }
 
     fn reset(&mut self) {
         self.step = 0;
-        self.taken.fill(false);
+        self.untaken.reset();
     }
 }
 

@@ -9,6 +9,7 @@
 use abp_filter::Belief;
 use rand::{Rng, RngExt};
 
+use crate::untaken::UntakenRanking;
 use crate::{ActionPolicy, InfoGainActions, InitialExploration, PolicyError, Result};
 
 /// Information gain over indexed actions that does not trust its ranking to
@@ -44,9 +45,7 @@ pub struct InfoGainRobust {
     initial: InitialExploration,
     candidates: usize,
     step: usize,
-    taken: Vec<bool>,
-    /// Scratch: (expected objective, action) of the untaken actions.
-    scored: Vec<(f64, usize)>,
+    untaken: UntakenRanking,
 }
 
 impl InfoGainRobust {
@@ -81,8 +80,7 @@ impl InfoGainRobust {
             initial,
             candidates: candidates.min(n),
             step: 0,
-            taken: vec![false; n],
-            scored: Vec::with_capacity(n),
+            untaken: UntakenRanking::new(n),
         })
     }
 
@@ -98,7 +96,7 @@ impl ActionPolicy for InfoGainRobust {
     }
 
     fn n_actions(&self) -> usize {
-        self.taken.len()
+        self.untaken.n_actions()
     }
 
     fn choose(&mut self, belief: &Belief, rng: &mut dyn Rng) -> Result<usize> {
@@ -107,36 +105,20 @@ impl ActionPolicy for InfoGainRobust {
         if let Some(a) = self.initial.at(step) {
             return Ok(a);
         }
-        if self.taken.iter().all(|&t| t) {
-            self.taken.fill(false);
-        }
-        self.scored.clear();
-        for a in 0..self.taken.len() {
-            if !self.taken[a] {
-                let e = self.inner.expected_objective(belief, a)?;
-                self.scored.push((e, a));
-            }
-        }
-        let k = self.candidates.min(self.scored.len());
-        let by_score = |x: &(f64, usize), y: &(f64, usize)| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1));
-        if k < self.scored.len() {
-            self.scored.select_nth_unstable_by(k - 1, by_score);
-        }
-        let eligible = &mut self.scored[..k];
-        // A stable order of the eligible set, so the draw depends on the scores only.
-        eligible.sort_unstable_by(by_score);
-        Ok(eligible[rng.random_range(0..k)].1)
+        let inner = &mut self.inner;
+        let eligible = self
+            .untaken
+            .best(self.candidates, |a| inner.expected_objective(belief, a))?;
+        Ok(eligible[rng.random_range(0..eligible.len())].1)
     }
 
     fn observe(&mut self, action: usize, _belief: &Belief) -> Result<()> {
-        crate::exploration::check_action("observed action", action, self.taken.len())?;
-        self.taken[action] = true;
-        Ok(())
+        self.untaken.mark(action)
     }
 
     fn reset(&mut self) {
         self.step = 0;
-        self.taken.fill(false);
+        self.untaken.reset();
     }
 }
 

@@ -11,10 +11,13 @@ mod info_gain_actions;
 mod info_gain_moves;
 mod info_gain_robust;
 mod intrinsic;
+mod log_loss;
 mod passive;
 mod policy;
 mod predictor;
 mod random_exploration;
+mod temperature;
+mod untaken;
 
 pub use action::ActionPolicy;
 pub use action_extra::{InfoGainSpread, IntrinsicProgress};
@@ -27,7 +30,9 @@ pub use info_gain_actions::{InfoGainActionParams, InfoGainActions, ValidInfoGain
 pub use info_gain_moves::{InfoGainMoveParams, InfoGainMoves, MoveTargets, ValidInfoGainMoves};
 pub use info_gain_robust::{InfoGainRobust, plausibly_best_count};
 pub use intrinsic::{IntrinsicMotivation, IntrinsicParams, Unvisited, ValidIntrinsic};
+pub use log_loss::LogLossActions;
 pub use passive::Passive;
 pub use policy::Policy;
 pub use predictor::{ContactPredictor, ContactPredictorBuilder};
 pub use random_exploration::RandomExploration;
+pub use temperature::fit_temperatures;

@@ -117,6 +117,41 @@ impl ContactPredictor {
         }
     }
 
+    /// The predictor with every row of action `a` raised to the power
+    /// `exponents[a]` (a likelihood exponent: `exp(tau * log row)`). Exponents
+    /// below 1 flatten the action's predicted evidence, 0 makes it
+    /// uninformative, 1 keeps it. Rows keep their maximum of 1. See
+    /// [`crate::fit_temperatures`].
+    ///
+    /// Errors: not one exponent per action ([`PolicyError::PredictorShape`]) or
+    /// an exponent that is negative or not finite ([`PolicyError::InvalidParameter`]).
+    pub fn tempered(&self, exponents: &[f64]) -> Result<Self> {
+        if exponents.len() != self.n_actions {
+            return Err(PolicyError::PredictorShape {
+                what: "likelihood exponents vs predictor actions",
+                expected: self.n_actions,
+                found: exponents.len(),
+            });
+        }
+        if let Some(&t) = exponents.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
+            return Err(PolicyError::InvalidParameter {
+                name: "likelihood exponent",
+                value: t,
+                range: "finite and >= 0",
+            });
+        }
+        let mut rows = self.rows.to_vec();
+        for (a, &tau) in exponents.iter().enumerate() {
+            let lo = self.offsets[a * self.n_classes] * self.n_classes;
+            let hi = self.offsets[(a + 1) * self.n_classes] * self.n_classes;
+            rows[lo..hi].iter_mut().for_each(|v| *v = v.powf(tau));
+        }
+        Ok(Self {
+            rows: rows.into(),
+            ..self.clone()
+        })
+    }
+
     fn range(&self, action: usize, class: usize) -> Option<(usize, usize)> {
         (action < self.n_actions && class < self.n_classes).then(|| {
             let p = action * self.n_classes + class;

@@ -34,9 +34,15 @@ fn calibrate(
     theta: f64,
     bins: usize,
 ) -> Result<Calibration> {
+    // The policy's own prediction: the tempered predictor for the tempered policies.
+    let predictor = if policy.is_tempered() {
+        &s.tempered
+    } else {
+        &s.predictor
+    };
     let mut scorer = InfoGainActions::new(
         &s.belief_space,
-        s.predictor.clone(),
+        predictor.clone(),
         &InfoGainActionParams::new(Vec::new(), info_params(s.n_id)),
     )?;
     let mut pol = build(s, policy, theta)?;
@@ -102,13 +108,15 @@ pub(super) fn calibrations(config: &ExploreConfig, s: &Setup) -> Result<Vec<Cali
         return Ok(Vec::new());
     }
     let top = config.theta.iter().copied().fold(0.0, f64::max);
-    [
-        ExplorePolicy::InfoGain,
-        ExplorePolicy::InfoGainSpread,
-        ExplorePolicy::InfoGainRobust,
-    ]
-    .into_iter()
-    .filter(|p| config.policies.contains(p))
-    .map(|p| calibrate(config, s, p, top, 5))
-    .collect()
+    use rayon::prelude::*;
+    let policies: Vec<ExplorePolicy> = config
+        .policies
+        .iter()
+        .copied()
+        .filter(ExplorePolicy::is_info_gain)
+        .collect();
+    policies
+        .par_iter()
+        .map(|&p| calibrate(config, s, p, top, 5))
+        .collect()
 }

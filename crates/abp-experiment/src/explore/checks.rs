@@ -19,16 +19,15 @@ pub(super) fn checks(rows: &[ExploreRow]) -> Vec<Check> {
     let Some(&top) = thetas.last() else {
         return out;
     };
-    for p in [
-        ExplorePolicy::Intrinsic,
-        ExplorePolicy::IntrinsicProgress,
-        ExplorePolicy::InfoGain,
-        ExplorePolicy::InfoGainSpread,
-        ExplorePolicy::InfoGainRobust,
-    ] {
-        if !rows.iter().any(|r| r.policy == p) {
-            continue;
+    let mut policies: Vec<ExplorePolicy> = Vec::new();
+    for r in rows {
+        if !matches!(r.policy, ExplorePolicy::Random | ExplorePolicy::BestFixed)
+            && !policies.contains(&r.policy)
+        {
+            policies.push(r.policy);
         }
+    }
+    for p in policies {
         let mut worse = Vec::new();
         for &t in &thetas {
             let (Some(r), Some(q)) = (find(rows, ExplorePolicy::Random, t), find(rows, p, t))
@@ -56,11 +55,8 @@ pub(super) fn checks(rows: &[ExploreRow]) -> Vec<Check> {
                 format!("worse at {}", worse.join("; "))
             },
         });
-        if matches!(
-            p,
-            ExplorePolicy::InfoGain | ExplorePolicy::InfoGainSpread | ExplorePolicy::InfoGainRobust
-        ) && let (Some(r), Some(q)) =
-            (find(rows, ExplorePolicy::Random, top), find(rows, p, top))
+        if p.is_info_gain()
+            && let (Some(r), Some(q)) = (find(rows, ExplorePolicy::Random, top), find(rows, p, top))
         {
             let ratio = q.contacts.mean() / r.contacts.mean();
             out.push(Check {

@@ -20,6 +20,13 @@ fn colour(p: ExplorePolicy) -> RGBColor {
         ExplorePolicy::InfoGainSpread => RGBColor(148, 103, 189),
         ExplorePolicy::InfoGainRobust => RGBColor(255, 127, 14),
         ExplorePolicy::BestFixed => RGBColor(127, 127, 127),
+        ExplorePolicy::InfoGainTempered => RGBColor(140, 86, 75),
+        ExplorePolicy::InfoGainTemperedSpread => RGBColor(227, 119, 194),
+        ExplorePolicy::InfoGainTemperedRobust => RGBColor(188, 189, 34),
+        ExplorePolicy::LogLoss => RGBColor(0, 0, 0),
+        ExplorePolicy::LogLossRobust => RGBColor(0, 128, 128),
+        ExplorePolicy::LogLossMixed => RGBColor(128, 0, 0),
+        ExplorePolicy::InfoGainBlocked => RGBColor(255, 187, 120),
     }
 }
 

@@ -38,7 +38,10 @@ mod setup;
 mod trials;
 
 pub use calibration::{Calibration, calibration};
-pub use run::{ExploreManifest, ExploreOutcome, claim_explore_output, run_explore, run_explore_in};
+pub use run::{
+    ExploreManifest, ExploreOutcome, claim_explore_output, run_explore, run_explore_in,
+    run_explore_threads,
+};
 pub use setup::PerAction;
 pub use trials::ExploreRow;
 
@@ -69,6 +72,25 @@ pub enum ExplorePolicy {
     /// A uniform draw among the `k` untaken actions of best expected gain
     /// ([`abp_policy::InfoGainRobust`]; `k` from the training split).
     InfoGainRobust,
+    /// Greedy expected entropy under the tempered predictor (a likelihood
+    /// exponent per action fitted by log-loss on the held-out training rows,
+    /// [`abp_policy::fit_temperatures`]).
+    InfoGainTempered,
+    /// [`Self::InfoGainSpread`] under the tempered predictor.
+    InfoGainTemperedSpread,
+    /// [`Self::InfoGainRobust`] under the tempered predictor.
+    InfoGainTemperedRobust,
+    /// Greedy expected log-loss of the true class among untaken actions
+    /// ([`abp_policy::LogLossActions`] with one candidate).
+    LogLoss,
+    /// Expected log-loss, a uniform draw among the `k` best untaken actions (`k` as `InfoGainRobust`).
+    LogLossRobust,
+    /// Expected log-loss on every other contact, a uniform draw among the
+    /// untaken actions on the others (at most half of a trial on the predictor).
+    LogLossMixed,
+    /// [`Self::InfoGainRobust`] with `k` from the rule on rows held out in
+    /// recording order (halves of each class's training contacts).
+    InfoGainBlocked,
 }
 
 /// Which recordings the experiment fits and which it replays.
@@ -93,12 +115,44 @@ impl ExplorePolicy {
             Self::InfoGainSpread => "info-gain-spread",
             Self::BestFixed => "best-fixed",
             Self::InfoGainRobust => "info-gain-robust",
+            Self::InfoGainTempered => "info-gain-tempered",
+            Self::InfoGainTemperedSpread => "info-gain-tempered-spread",
+            Self::InfoGainTemperedRobust => "info-gain-tempered-robust",
+            Self::LogLoss => "log-loss",
+            Self::LogLossRobust => "log-loss-robust",
+            Self::LogLossMixed => "log-loss-mixed",
+            Self::InfoGainBlocked => "info-gain-blocked",
         }
     }
 
     /// Whether the policy reads the threshold [P002 Eq. 8], so a trial serves one threshold only.
     pub fn reads_threshold(&self) -> bool {
         matches!(self, Self::Intrinsic | Self::IntrinsicProgress)
+    }
+
+    /// Whether the policy scores actions by expected information gain (so it is calibrated and checked for contacts).
+    pub fn is_info_gain(&self) -> bool {
+        matches!(
+            self,
+            Self::InfoGain
+                | Self::InfoGainSpread
+                | Self::InfoGainRobust
+                | Self::InfoGainTempered
+                | Self::InfoGainTemperedSpread
+                | Self::InfoGainTemperedRobust
+                | Self::LogLoss
+                | Self::LogLossRobust
+                | Self::LogLossMixed
+                | Self::InfoGainBlocked
+        )
+    }
+
+    /// Whether the policy's predictor is the tempered one.
+    pub fn is_tempered(&self) -> bool {
+        matches!(
+            self,
+            Self::InfoGainTempered | Self::InfoGainTemperedSpread | Self::InfoGainTemperedRobust
+        )
     }
 
     fn key(&self) -> u64 {
@@ -110,6 +164,13 @@ impl ExplorePolicy {
             Self::InfoGainSpread => 5,
             Self::BestFixed => 6,
             Self::InfoGainRobust => 7,
+            Self::InfoGainTempered => 8,
+            Self::InfoGainTemperedSpread => 9,
+            Self::InfoGainTemperedRobust => 10,
+            Self::LogLoss => 11,
+            Self::LogLossRobust => 12,
+            Self::LogLossMixed => 13,
+            Self::InfoGainBlocked => 14,
         }
     }
 }

@@ -179,6 +179,13 @@ pub fn run_explore_in(
             "set by the config's robust_candidates"
         }
     ));
+    report.paragraph(&format!(
+        "info-gain-blocked draws among the {} best (the same rule on training rows held out in recording order: \
+         each half of every class's training contacts scored by a model of the other half). \
+         Likelihood exponents of the tempered predictor (log-loss fit on the held-out training rows): {}.",
+        s.blocked_candidates,
+        temperature_summary(&s.temperatures)
+    ));
     report.heading("Summary");
     let header: Vec<String> = ["policy", "theta", "mean contacts", "error", "capped"]
         .map(String::from)
@@ -252,9 +259,35 @@ pub fn run_explore_in(
     })
 }
 
+/// Minimum, median and maximum of the fitted likelihood exponents, and how many are below 1.
+fn temperature_summary(t: &[f64]) -> String {
+    let mut v = t.to_vec();
+    v.sort_by(f64::total_cmp);
+    match (v.first(), v.last()) {
+        (Some(lo), Some(hi)) => format!(
+            "min {lo:.3}, median {:.3}, max {hi:.3}; {} of {} below 1",
+            v[v.len() / 2],
+            v.iter().filter(|&&x| x < 1.0).count(),
+            v.len()
+        ),
+        _ => "none".into(),
+    }
+}
+
 /// Runs the experiment (datasets under `<workspace>/datasets`) into `out`.
 pub fn run_explore(config: &ExploreConfig, workspace: &Path, out: &Path) -> Result<ExploreOutcome> {
     run_explore_in(config, &workspace.join("datasets"), out)
+}
+
+/// [`run_explore`] on a pool of `threads` workers (`None`: one per core); the
+/// results do not depend on the number.
+pub fn run_explore_threads(
+    config: &ExploreConfig,
+    workspace: &Path,
+    out: &Path,
+    threads: Option<usize>,
+) -> Result<ExploreOutcome> {
+    crate::pool::build_pool(threads)?.install(|| run_explore(config, workspace, out))
 }
 
 #[cfg(test)]
@@ -319,6 +352,32 @@ mod tests {
         );
         assert!(report.contains("untaken actions of best expected gain"));
         let _ = std::fs::remove_dir_all(&tmp);
+    }
+
+    #[test]
+    fn the_candidate_explorers_run_are_calibrated_and_checked() {
+        let text = include_str!("../../configs/palpation-candidates.ron");
+        let config = ExploreConfig {
+            trials: 60,
+            calibration_trials: 10,
+            theta: vec![0.5, 0.999],
+            ..ExploreConfig::from_ron(text, Path::new("palpation-candidates.ron")).unwrap()
+        };
+        let tmp = tempfile::tempdir().unwrap();
+        let o = run_explore_in(&config, &root(), tmp.path()).unwrap();
+        let n = config.policies.len();
+        assert_eq!(o.rows.len(), n * 2);
+        // Every policy but random is calibrated and has both checks.
+        assert_eq!(o.calibration.len(), n - 1);
+        assert!(
+            o.calibration
+                .iter()
+                .all(|c| c.overall.0.is_finite() && c.overall.1.is_finite())
+        );
+        assert_eq!(o.checks.len(), 2 * (n - 1));
+        let report = std::fs::read_to_string(tmp.path().join("report.html")).unwrap();
+        assert!(report.contains("info-gain-blocked draws among the"));
+        assert!(report.contains("below 1"));
     }
 
     #[test]

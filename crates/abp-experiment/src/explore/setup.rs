@@ -41,6 +41,10 @@ pub(super) struct Setup {
     pub(super) test_rows: Vec<f64>,
     pub(super) by_pair: Vec<Vec<usize>>,
     pub(super) predictor: ContactPredictor,
+    /// The predictor with each action's likelihood exponent fitted by log-loss on its held-out rows.
+    pub(super) tempered: ContactPredictor,
+    /// Those exponents, per action.
+    pub(super) temperatures: Vec<f64>,
     pub(super) held_out: bool,
     pub(super) per_action: Vec<PerAction>,
     pub(super) best_fixed: usize,
@@ -48,6 +52,8 @@ pub(super) struct Setup {
     pub(super) candidates: usize,
     /// Whether `candidates` came from the rule (not the config).
     pub(super) candidates_by_rule: bool,
+    /// The rule on rows held out in recording order (halves of each class's training contacts).
+    pub(super) blocked_candidates: usize,
     pub(super) initial: Vec<usize>,
     pub(super) max_contacts: u32,
 }
@@ -164,6 +170,8 @@ pub(super) fn prepare(config: &ExploreConfig, dir: &Path) -> Result<Setup> {
     // one the online action sessions build; its rows also give each action's held-out
     // single-contact accuracy.
     let predictor = abp_loop::action_predictor(&model, &dataset.train)?;
+    let temperatures = abp_policy::fit_temperatures(&predictor)?;
+    let tempered = predictor.tempered(&temperatures)?;
     let (rows, held_out) = abp_loop::training_rows(model.histograms(), &dataset.train)?;
     let mut train_hits = vec![(0usize, 0usize); n_act];
     for (t, &c) in dataset.train.classes().iter().enumerate() {
@@ -172,6 +180,14 @@ pub(super) fn prepare(config: &ExploreConfig, dir: &Path) -> Result<Setup> {
         train_hits[a].1 += 1;
         train_hits[a].0 += usize::from(argmax(row) == i);
     }
+    // The same rule on rows held out in recording order (each half of every class's
+    // training contacts scored by a model of the other half): a cross-validation
+    // that sees drift inside the training session, where the interleaved folds do not.
+    let blocked_hits = blocked_hits(&space, &dataset, &config.model)?;
+    let blocked_candidates = match config.robust_candidates {
+        Some(k) => k.clamp(1, n_act),
+        None => abp_policy::plausibly_best_count(&blocked_hits)?,
+    };
     let (candidates, candidates_by_rule) = match config.robust_candidates {
         Some(0) => return Err(invalid("robust_candidates", "must be at least 1")),
         Some(k) => (k.min(n_act), false),
@@ -205,6 +221,7 @@ pub(super) fn prepare(config: &ExploreConfig, dir: &Path) -> Result<Setup> {
     Ok(Setup {
         candidates,
         candidates_by_rule,
+        blocked_candidates,
         belief_space: model.belief_space().clone(),
         axis_name: axis.name.clone(),
         axis_unit: axis.unit.clone(),
@@ -213,12 +230,40 @@ pub(super) fn prepare(config: &ExploreConfig, dir: &Path) -> Result<Setup> {
         test_rows: test.into_vec(),
         by_pair,
         predictor,
+        tempered,
+        temperatures,
         held_out,
         per_action,
         best_fixed,
         initial,
         max_contacts,
     })
+}
+
+/// Per action, (correct, contacts) of the training contacts scored by a model
+/// trained on the other half of their class's training contacts (halves in
+/// recorded order, as [`train_halves`]).
+fn blocked_hits(
+    space: &ClassSpace,
+    dataset: &Dataset,
+    params: &abp_model::HistogramParams,
+) -> Result<Vec<(usize, usize)>> {
+    let (n_act, n_id) = (space.n_loc(), space.n_id());
+    let halves = train_halves(space, dataset)?;
+    let mut hits = vec![(0usize, 0usize); n_act];
+    for (fit, score) in [(&halves.train, &halves.test), (&halves.test, &halves.train)] {
+        if fit.indices_by_class(space).iter().any(Vec::is_empty) {
+            continue;
+        }
+        let model = ActionModel::train(space, fit, params, ActionModelKind::PerOrientation)?;
+        let rows = model.object_rows(score)?;
+        for (t, &c) in score.classes().iter().enumerate() {
+            let (a, i) = (space.loc_of(c), space.id_of(c));
+            hits[a].1 += 1;
+            hits[a].0 += usize::from(argmax(&rows.row(t)[..n_id]) == i);
+        }
+    }
+    Ok(hits)
 }
 
 /// The split check that never reads the test split: the first half of each

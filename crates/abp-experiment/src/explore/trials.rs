@@ -6,7 +6,7 @@ use abp_loop::{ActionDecision, ActionScratch, EpisodeLimits, run_action_episode}
 use abp_policy::{
     ActionPolicy, ExplorationParams, InfoGainActionParams, InfoGainActions, InfoGainParams,
     InfoGainRobust, InfoGainSpread, IntrinsicMotivation, IntrinsicParams, IntrinsicProgress,
-    Objective, RandomExploration,
+    LogLossActions, Objective, RandomExploration,
 };
 use rand::{Rng, RngExt};
 
@@ -66,10 +66,15 @@ pub(super) fn info_params(n_id: usize) -> InfoGainParams {
 
 pub(super) fn build(s: &Setup, p: ExplorePolicy, theta: f64) -> Result<Box<dyn ActionPolicy>> {
     let init = || ExplorationParams::new(s.initial.clone()).check(s.n_act);
+    let predictor = if p.is_tempered() {
+        &s.tempered
+    } else {
+        &s.predictor
+    };
     let gain = |initial: Vec<usize>| {
         InfoGainActions::new(
             &s.belief_space,
-            s.predictor.clone(),
+            predictor.clone(),
             &InfoGainActionParams::new(initial, info_params(s.n_id)),
         )
     };
@@ -80,12 +85,34 @@ pub(super) fn build(s: &Setup, p: ExplorePolicy, theta: f64) -> Result<Box<dyn A
             &IntrinsicParams::new(s.initial.clone(), theta),
         )?),
         ExplorePolicy::IntrinsicProgress => Box::new(IntrinsicProgress::new(init()?, theta)?),
-        ExplorePolicy::InfoGain => Box::new(gain(s.initial.clone())?),
-        ExplorePolicy::InfoGainSpread => Box::new(InfoGainSpread::new(gain(Vec::new())?, init()?)?),
-        ExplorePolicy::InfoGainRobust => Box::new(InfoGainRobust::new(
-            gain(Vec::new())?,
+        ExplorePolicy::InfoGain | ExplorePolicy::InfoGainTempered => {
+            Box::new(gain(s.initial.clone())?)
+        }
+        ExplorePolicy::InfoGainSpread | ExplorePolicy::InfoGainTemperedSpread => {
+            Box::new(InfoGainSpread::new(gain(Vec::new())?, init()?)?)
+        }
+        ExplorePolicy::InfoGainRobust | ExplorePolicy::InfoGainTemperedRobust => Box::new(
+            InfoGainRobust::new(gain(Vec::new())?, init()?, s.candidates)?,
+        ),
+        ExplorePolicy::LogLoss => Box::new(LogLossActions::new(
+            &s.belief_space,
+            predictor.clone(),
+            init()?,
+            1,
+        )?),
+        ExplorePolicy::LogLossRobust => Box::new(LogLossActions::new(
+            &s.belief_space,
+            predictor.clone(),
             init()?,
             s.candidates,
+        )?),
+        ExplorePolicy::LogLossMixed => Box::new(
+            LogLossActions::new(&s.belief_space, predictor.clone(), init()?, 1)?.alternating(),
+        ),
+        ExplorePolicy::InfoGainBlocked => Box::new(InfoGainRobust::new(
+            gain(Vec::new())?,
+            init()?,
+            s.blocked_candidates,
         )?),
         ExplorePolicy::BestFixed => Box::new(Fixed {
             initial: init()?,
@@ -103,64 +130,81 @@ fn theta_key(p: ExplorePolicy, theta: f64) -> u64 {
     }
 }
 
+/// The Monte Carlo: every (policy, threshold group) is one job with its own
+/// streams (policy and environment keyed by run seed, policy and threshold; the
+/// true classes from one stream, the same sequence for every job), so the jobs
+/// run on the rayon pool in any order and the rows are identical for any
+/// thread count.
 pub(super) fn monte_carlo(config: &ExploreConfig, s: &Setup) -> Result<Vec<ExploreRow>> {
+    use rayon::prelude::*;
     let mut theta = config.theta.clone();
     theta.sort_by(f64::total_cmp);
     theta.dedup();
+    let mut jobs: Vec<(ExplorePolicy, Vec<f64>)> = Vec::new();
+    for &p in &config.policies {
+        if p.reads_threshold() {
+            jobs.extend(theta.iter().map(|&t| (p, vec![t])));
+        } else {
+            jobs.push((p, theta.clone()));
+        }
+    }
+    let rows: Vec<Vec<ExploreRow>> = jobs
+        .par_iter()
+        .map(|(p, g)| run_group(config, s, *p, g))
+        .collect::<Result<_>>()?;
+    Ok(rows.into_iter().flatten().collect())
+}
+
+/// The trials of policy `p` for the thresholds `g` (one trial serves them all).
+fn run_group(
+    config: &ExploreConfig,
+    s: &Setup,
+    p: ExplorePolicy,
+    g: &[f64],
+) -> Result<Vec<ExploreRow>> {
     let limits = EpisodeLimits {
         min_contacts: s.initial.len().max(1) as u32,
         max_contacts: s.max_contacts,
     };
-    let mut rows = Vec::new();
-    for &p in &config.policies {
-        let groups: Vec<Vec<f64>> = if p.reads_threshold() {
-            theta.iter().map(|&t| vec![t]).collect()
-        } else {
-            vec![theta.clone()]
-        };
-        for g in groups {
-            let tk = theta_key(p, g[0]);
-            let mut policy = build(s, p, g[0])?;
-            let mut rng = stream_rng(config.seed, &[POLICY_KEY, p.key(), tk]);
-            // The same sequence of true classes for every policy and threshold.
-            let mut objects = stream_rng(config.seed, &[OBJECT_KEY]);
-            let mut env = TestEnv {
-                setup: s,
-                object: 0,
-                rng: stream_rng(config.seed, &[ENV_KEY, p.key(), tk]),
-            };
-            let mut scratch = ActionScratch::new(Belief::uniform(&s.belief_space));
-            let mut decisions = vec![ActionDecision::default(); g.len()];
-            let mut acc: Vec<ExploreRow> = g
-                .iter()
-                .map(|&t| ExploreRow {
-                    policy: p,
-                    theta: t,
-                    contacts: MeanSe::default(),
-                    error: MeanSe::default(),
-                    capped: 0,
-                })
-                .collect();
-            for _ in 0..config.trials {
-                env.object = objects.random_range(0..s.n_id);
-                let truth = env.object;
-                run_action_episode(
-                    &mut env,
-                    policy.as_mut(),
-                    &mut scratch,
-                    &g,
-                    limits,
-                    &mut rng,
-                    &mut decisions,
-                )?;
-                for (r, d) in acc.iter_mut().zip(&decisions) {
-                    r.contacts.push(f64::from(d.contacts));
-                    r.error.push(f64::from(u8::from(d.object != truth)));
-                    r.capped += u64::from(d.capped);
-                }
-            }
-            rows.extend(acc);
+    let tk = theta_key(p, g[0]);
+    let mut policy = build(s, p, g[0])?;
+    let mut rng = stream_rng(config.seed, &[POLICY_KEY, p.key(), tk]);
+    // The same sequence of true classes for every policy and threshold.
+    let mut objects = stream_rng(config.seed, &[OBJECT_KEY]);
+    let mut env = TestEnv {
+        setup: s,
+        object: 0,
+        rng: stream_rng(config.seed, &[ENV_KEY, p.key(), tk]),
+    };
+    let mut scratch = ActionScratch::new(Belief::uniform(&s.belief_space));
+    let mut decisions = vec![ActionDecision::default(); g.len()];
+    let mut acc: Vec<ExploreRow> = g
+        .iter()
+        .map(|&t| ExploreRow {
+            policy: p,
+            theta: t,
+            contacts: MeanSe::default(),
+            error: MeanSe::default(),
+            capped: 0,
+        })
+        .collect();
+    for _ in 0..config.trials {
+        env.object = objects.random_range(0..s.n_id);
+        let truth = env.object;
+        run_action_episode(
+            &mut env,
+            policy.as_mut(),
+            &mut scratch,
+            g,
+            limits,
+            &mut rng,
+            &mut decisions,
+        )?;
+        for (r, d) in acc.iter_mut().zip(&decisions) {
+            r.contacts.push(f64::from(d.contacts));
+            r.error.push(f64::from(u8::from(d.object != truth)));
+            r.capped += u64::from(d.capped);
         }
     }
-    Ok(rows)
+    Ok(acc)
 }

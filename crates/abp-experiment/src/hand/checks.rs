@@ -223,6 +223,10 @@ fn info_gain_vs_intrinsic(env: HandEnvironmentKind, im: &HandBlock, ig: &HandBlo
 pub fn hand_checks(results: &HandResults) -> Vec<Check> {
     let mut checks = Vec::new();
     for env in [HandEnvironmentKind::Simulated, HandEnvironmentKind::Live] {
+        // A run without the live environment (`live: None`, or no simulator matches the data) checks the replay only.
+        if env == HandEnvironmentKind::Live && results.live.is_empty() {
+            continue;
+        }
         let random = results.block(env, HandPolicy::Random);
         let im = results.block(env, HandPolicy::Intrinsic);
         let ig = results.block(env, HandPolicy::InfoGain);

@@ -50,7 +50,7 @@ pub struct IntrinsicConfig {
 /// | `max_hypotheses` | `6` | objects entering the expectation (6 = all: exact) | `>= 1` |
 /// | `mass_fraction` | `1.0` | stop adding hypotheses at this belief mass | `(0, 1]` |
 /// | `training_rows` | `true` | use the training grasp of every (orientation, object) | bool |
-/// | `resimulated` | `4` | extra grasps per (orientation, object) synthesised by the hand simulator on a stream independent of the test data | `0..=1000`; `training_rows` or `resimulated > 0` |
+/// | `resimulated` | `None` = 4 with a live hand simulator, 0 without | extra grasps per (action, object) synthesised by the hand simulator on a stream independent of the test data | `0..=1000`; `training_rows` or `resimulated > 0`; `> 0` needs the live simulator |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InfoGainConfig {
@@ -62,8 +62,8 @@ pub struct InfoGainConfig {
     pub mass_fraction: f64,
     /// Whether the training grasps are predictor rows.
     pub training_rows: bool,
-    /// Re-simulated grasps per (orientation, object).
-    pub resimulated: usize,
+    /// Re-simulated grasps per (action, object) (default: 4 with a live hand simulator, else 0).
+    pub resimulated: Option<usize>,
 }
 
 impl Default for InfoGainConfig {
@@ -73,12 +73,21 @@ impl Default for InfoGainConfig {
             max_hypotheses: 6,
             mass_fraction: 1.0,
             training_rows: true,
-            resimulated: 4,
+            resimulated: None,
         }
     }
 }
 
+/// Re-simulated grasps per (action, object) when `resimulated` is not given and a live hand simulator is on.
+const DEFAULT_RESIMULATED: usize = 4;
+
 impl InfoGainConfig {
+    /// Re-simulated grasps per (action, object): the given number, else the default (0 without a simulator).
+    pub fn resimulated_or_default(&self, simulator: bool) -> usize {
+        self.resimulated
+            .unwrap_or(if simulator { DEFAULT_RESIMULATED } else { 0 })
+    }
+
     /// The expectation parameters.
     pub fn params(&self) -> InfoGainParams {
         InfoGainParams {
@@ -135,23 +144,72 @@ impl Default for LiveConfig {
     }
 }
 
+/// Whether the experiment runs the closed loop on a live simulator, as written in
+/// a RON file: the field absent (`Auto`: on when a shipped simulator matches the
+/// data set, that is the data set's recipe simulator or the default Barrett hand
+/// has its objects and reaches every action, an axis in `deg`), `live: None`
+/// (`Off`) or `live: (...)` (`On`: the simulator must match, else an error naming `live`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub enum LiveSetting {
+    /// On when a shipped simulator matches the data set, off otherwise.
+    #[default]
+    Auto,
+    /// No live environment.
+    Off,
+    /// The live environment with these options.
+    On(LiveConfig),
+}
+
+impl LiveSetting {
+    /// Whether the field was left out (not written back to RON).
+    pub fn is_auto(&self) -> bool {
+        *self == Self::Auto
+    }
+
+    /// The options to edit, turning `Auto` and `Off` into `On` with the defaults.
+    pub fn options_mut(&mut self) -> &mut LiveConfig {
+        if !matches!(self, Self::On(_)) {
+            *self = Self::On(LiveConfig::default());
+        }
+        match self {
+            Self::On(c) => c,
+            _ => unreachable!("set to On above"),
+        }
+    }
+}
+
+impl Serialize for LiveSetting {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            Self::Auto | Self::Off => s.serialize_none(),
+            Self::On(c) => s.serialize_some(c),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for LiveSetting {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        Ok(Option::<LiveConfig>::deserialize(d)?.map_or(Self::Off, Self::On))
+    }
+}
+
 /// The hand sweep of paper 002 as written in a RON file (`Hand(...)`); every field is optional.
 ///
 /// | Name | Default | Purpose | Range |
 /// |------|---------|---------|-------|
-/// | `dataset` | `Builtin("hand-6")` | hand data set (one `orientation` axis in deg) | builtin name or `Dir("path")` |
+/// | `dataset` | `Builtin("hand-6")` | a data set with one location axis, the action (the hand's `orientation` in deg, or e.g. palpation's `action`) | builtin name or `Dir("path")` |
 /// | `model` | `(epsilon: 1e-3)` (100 bins, per-channel) | histograms, [P002 Eqs. 2-3]; the hand experiment was designed with `epsilon = 1e-3` before the library default became `1e-10` (with `1e-10` intrinsic motivation's lead over random at 0.999 shrinks below 2 SE; see `docs/experiments.md`) | see `abp-model` |
 /// | `object_model` | `PerOrientation` | score a grasp with the (orientation, object) histograms at the known orientation, or `PerObject` (orientations pooled) | `PerOrientation`, `PerObject` |
 /// | `theta` | `[0, 0.05, ..., 0.95, 0.999]` | belief thresholds, [P002 Eq. 6] | each in `[0, 1]`, non-empty |
 /// | `policies` | `[Random, Intrinsic, InfoGain]` | exploration policies compared | non-empty, distinct |
-/// | `initial_deg` | `[0, 120, 240]` | initial exploration: wrist orientations of the first grasps of every trial | distinct dataset orientations the hand can reach, at most the number of orientations |
+/// | `initial` (alias `initial_deg`) | `[0, 120, 240]` | initial exploration: the actions of the first contacts of every trial, in the action axis's unit | distinct values of the axis (that the live hand can reach), at most the number of actions |
 /// | `stop_in_initial` | `false` | whether [P002 Eq. 6] may stop the trial during the initial exploration | bool |
 /// | `max_contacts` | `30` (the number of orientations) | contact cap per trial | `>= 1` and `>=` the initial exploration |
 /// | `seed` | `1` | run seed | any `u64` |
 /// | `intrinsic` | see [`IntrinsicConfig`] | [P002 Eqs. 7-9] | |
 /// | `info_gain` | see [`InfoGainConfig`] | information gain | |
 /// | `simulated` | see [`SimulatedConfig`] | Figs. 6-7 | |
-/// | `live` | see [`LiveConfig`] | Figs. 8-9 | |
+/// | `live` | absent = on when a shipped simulator matches the data set | Figs. 8-9: `None` (off) or `(...)` ([`LiveConfig`]; an error when no simulator matches) | see [`LiveSetting`] |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct HandSweepConfig {
@@ -165,8 +223,9 @@ pub struct HandSweepConfig {
     pub theta: Vec<f64>,
     /// Policies compared.
     pub policies: Vec<HandPolicy>,
-    /// Initial exploration, wrist orientations in degrees.
-    pub initial_deg: Vec<f64>,
+    /// Initial exploration, in the action axis's unit.
+    #[serde(alias = "initial_deg")]
+    pub initial: Vec<f64>,
     /// Whether the stop rule applies during the initial exploration.
     pub stop_in_initial: bool,
     /// Contact cap per trial.
@@ -180,7 +239,8 @@ pub struct HandSweepConfig {
     /// The simulated (replay) environment.
     pub simulated: SimulatedConfig,
     /// The live simulator environment.
-    pub live: LiveConfig,
+    #[serde(skip_serializing_if = "LiveSetting::is_auto")]
+    pub live: LiveSetting,
 }
 
 impl Default for HandSweepConfig {
@@ -198,14 +258,14 @@ impl Default for HandSweepConfig {
                 HandPolicy::Intrinsic,
                 HandPolicy::InfoGain,
             ],
-            initial_deg: vec![0.0, 120.0, 240.0],
+            initial: vec![0.0, 120.0, 240.0],
             stop_in_initial: false,
             max_contacts: 30,
             seed: 1,
             intrinsic: IntrinsicConfig::default(),
             info_gain: InfoGainConfig::default(),
             simulated: SimulatedConfig::default(),
-            live: LiveConfig::default(),
+            live: LiveSetting::Auto,
         }
     }
 }
@@ -226,8 +286,9 @@ pub struct ResolvedHandSweep {
     pub policies: Vec<HandPolicy>,
     /// Initial exploration as orientation classes (actions).
     pub initial: Vec<usize>,
-    /// Initial exploration in degrees.
-    pub initial_deg: Vec<f64>,
+    /// Initial exploration in the action axis's unit.
+    #[serde(alias = "initial_deg")]
+    pub initial_values: Vec<f64>,
     /// Whether the stop rule applies during the initial exploration.
     pub stop_in_initial: bool,
     /// Contact cap per trial.
@@ -244,8 +305,8 @@ pub struct ResolvedHandSweep {
     pub live_repeats: usize,
     /// Live thresholds, ascending, distinct.
     pub live_theta: Vec<f64>,
-    /// The live hand simulator.
-    pub live_simulator: HandSimParams,
+    /// The live hand simulator (`None`: no live environment).
+    pub live_simulator: Option<HandSimParams>,
 }
 
 impl ResolvedHandSweep {
@@ -282,68 +343,97 @@ fn check_thresholds(field: &'static str, list: &[f64]) -> Result<Vec<f64>> {
     Ok(v)
 }
 
-/// The orientation axis of a hand data set: exactly one location axis, in degrees.
+/// The action axis of an exploration data set: exactly one location axis
+/// (the hand's wrist orientation in `deg`, or any other unit).
 pub fn orientation_axis(space: &ClassSpace) -> Result<&LocationAxis> {
     match space.location().axes() {
-        [axis] if axis.unit == "deg" => Ok(axis),
-        [axis] => Err(invalid(
-            "dataset",
-            format!(
-                "a hand data set has one orientation axis in `deg`, but axis `{}` is in `{}`",
-                axis.name, axis.unit
-            ),
-        )),
+        [axis] => Ok(axis),
         axes => Err(invalid(
             "dataset",
             format!(
-                "a hand data set has exactly one location axis (the wrist orientation), found {}",
+                "an exploration data set has exactly one location axis (the action, e.g. the wrist orientation), found {}",
                 axes.len()
             ),
         )),
     }
 }
 
-/// Checks an initial exploration given in degrees and returns its orientation classes.
+/// Why the hand simulator `sim` cannot be the live environment of a data set over `space`, if it cannot.
+fn live_mismatch(space: &ClassSpace, axis: &LocationAxis, sim: &HandSimParams) -> Result<()> {
+    sim.check()?;
+    if axis.unit != "deg" {
+        return Err(invalid(
+            "live",
+            format!(
+                "the live hand simulator turns its wrist in deg, but the data set's action axis `{}` is in `{}`",
+                axis.name, axis.unit
+            ),
+        ));
+    }
+    let sim_labels: Vec<String> = sim.objects.iter().map(|o| o.label.clone()).collect();
+    check_object_set(
+        &space.identity().labels,
+        &sim_labels,
+        "the live hand simulator",
+    )?;
+    let (sim_lo, sim_hi) = (sim.wrist_min_deg, sim.wrist_max_deg);
+    if let Some(c) = (0..axis.classes).find(|&c| {
+        let v = axis.value(c);
+        v < sim_lo || v > sim_hi
+    }) {
+        return Err(invalid(
+            "live.simulator",
+            format!(
+                "the live hand simulator cannot reach orientation {} deg of the data set (wrist range [{sim_lo}, {sim_hi}] deg)",
+                axis.value(c)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks an initial exploration given in the action axis's unit and returns its classes.
 ///
-/// Errors (field `initial_deg`): more entries than orientations, an entry outside
-/// `wrist` (an orientation the hand cannot reach, `wrist_name` says which hand), an
-/// entry that is not one of the data set's orientations, or an orientation named twice.
+/// Errors (field `initial`): more entries than actions, an entry outside a
+/// range of `wrists` (an action a hand cannot reach; the name says which hand),
+/// an entry that is not one of the axis's values, or an action named twice.
 pub fn initial_classes(
     axis: &LocationAxis,
-    initial_deg: &[f64],
+    initial: &[f64],
     wrists: &[(&str, f64, f64)],
 ) -> Result<Vec<usize>> {
-    const FIELD: &str = "initial_deg";
-    if initial_deg.len() > axis.classes {
+    const FIELD: &str = "initial";
+    let (name, unit) = (&axis.name, &axis.unit);
+    if initial.len() > axis.classes {
         return Err(invalid(
             FIELD,
             format!(
-                "has {} orientations but only {} orientations are available",
-                initial_deg.len(),
+                "has {} values of `{name}` but only {} are available",
+                initial.len(),
                 axis.classes
             ),
         ));
     }
-    let mut classes = Vec::with_capacity(initial_deg.len());
-    for &deg in initial_deg {
+    let mut classes = Vec::with_capacity(initial.len());
+    for &v in initial {
         for &(hand, lo, hi) in wrists {
-            if !(deg.is_finite() && deg >= lo && deg <= hi) {
+            if !(v.is_finite() && v >= lo && v <= hi) {
                 return Err(invalid(
                     FIELD,
                     format!(
-                        "the {hand} cannot reach orientation {deg} deg (wrist range [{lo}, {hi}] deg)"
+                        "the {hand} cannot reach {name} {v} {unit} (range [{lo}, {hi}] {unit})"
                     ),
                 ));
             }
         }
         let class = axis
-            .class_of(deg)
-            .filter(|&c| (axis.value(c) - deg).abs() <= 1e-6 * axis.step);
+            .class_of(v)
+            .filter(|&c| (axis.value(c) - v).abs() <= 1e-6 * axis.step);
         let Some(class) = class else {
             return Err(invalid(
                 FIELD,
                 format!(
-                    "{deg} deg is not one of the data set's orientations ({} to {} deg every {} deg)",
+                    "{v} {unit} is not one of the data set's values of `{name}` ({} to {} {unit} every {})",
                     axis.value(0),
                     axis.value(axis.classes - 1),
                     axis.step
@@ -351,7 +441,7 @@ pub fn initial_classes(
             ));
         };
         if classes.contains(&class) {
-            return Err(invalid(FIELD, format!("names orientation {deg} deg twice")));
+            return Err(invalid(FIELD, format!("names {name} {v} {unit} twice")));
         }
         classes.push(class);
     }
@@ -389,44 +479,30 @@ impl HandSweepConfig {
                 return Err(invalid("policies", format!("names {} twice", p.name())));
             }
         }
-        let live_simulator = match (&self.live.simulator, recipe_simulator) {
-            (Some(p), _) => p.clone(),
-            (None, Some(p)) => p.clone(),
-            (None, None) => HandSimParams::default(),
+        // The live environment: given (it must match), off, or on when a shipped simulator matches.
+        let shipped = || recipe_simulator.cloned().unwrap_or_default();
+        let live = match &self.live {
+            LiveSetting::Off => None,
+            LiveSetting::On(l) => {
+                let sim = l.simulator.clone().unwrap_or_else(shipped);
+                live_mismatch(space, axis, &sim).map_err(|e| match e {
+                    e @ ExperimentError::InvalidConfig { .. } => e,
+                    other => invalid("live", other.to_string()),
+                })?;
+                Some((l.clone(), sim))
+            }
+            LiveSetting::Auto => {
+                let sim = shipped();
+                live_mismatch(space, axis, &sim)
+                    .is_ok()
+                    .then(|| (LiveConfig::default(), sim))
+            }
         };
-        live_simulator.check()?;
-        let sim_labels: Vec<String> = live_simulator
-            .objects
-            .iter()
-            .map(|o| o.label.clone())
-            .collect();
-        check_object_set(
-            &space.identity().labels,
-            &sim_labels,
-            "the live hand simulator",
-        )?;
-        let replay_hi = axis.origin + axis.span();
-        let (sim_lo, sim_hi) = (live_simulator.wrist_min_deg, live_simulator.wrist_max_deg);
-        if let Some(c) = (0..axis.classes).find(|&c| {
-            let v = axis.value(c);
-            v < sim_lo || v > sim_hi
-        }) {
-            return Err(invalid(
-                "live.simulator",
-                format!(
-                    "the live hand simulator cannot reach orientation {} deg of the data set (wrist range [{sim_lo}, {sim_hi}] deg)",
-                    axis.value(c)
-                ),
-            ));
+        let mut wrists = vec![("replayed data set", axis.origin, axis.origin + axis.span())];
+        if let Some((_, sim)) = &live {
+            wrists.push(("live hand simulator", sim.wrist_min_deg, sim.wrist_max_deg));
         }
-        let initial = initial_classes(
-            axis,
-            &self.initial_deg,
-            &[
-                ("replayed hand", axis.origin, replay_hi),
-                ("live hand simulator", sim_lo, sim_hi),
-            ],
-        )?;
+        let initial = initial_classes(axis, &self.initial, &wrists)?;
         if self.max_contacts == 0 {
             return Err(invalid("max_contacts", "must be at least 1"));
         }
@@ -449,19 +525,23 @@ impl HandSweepConfig {
             ));
         }
         self.info_gain.params().check()?;
-        if !self.info_gain.training_rows && self.info_gain.resimulated == 0 {
+        let resimulated = self.info_gain.resimulated_or_default(live.is_some());
+        if resimulated > 0 && live.is_none() {
+            return Err(invalid(
+                "info_gain.resimulated",
+                "re-simulated grasps need the live hand simulator (this run has none): set it to 0",
+            ));
+        }
+        if !self.info_gain.training_rows && resimulated == 0 {
             return Err(invalid(
                 "info_gain",
                 "the predictor needs rows: set training_rows: true or resimulated > 0",
             ));
         }
-        if self.info_gain.resimulated > MAX_RESIMULATED {
+        if resimulated > MAX_RESIMULATED {
             return Err(invalid(
                 "info_gain.resimulated",
-                format!(
-                    "{} is outside 0..={MAX_RESIMULATED} grasps per class",
-                    self.info_gain.resimulated
-                ),
+                format!("{resimulated} is outside 0..={MAX_RESIMULATED} grasps per class"),
             ));
         }
         crate::limits::check_count(
@@ -469,7 +549,10 @@ impl HandSweepConfig {
             self.simulated.trials,
             crate::limits::MAX_TRIALS,
         )?;
-        crate::limits::check_count("live.repeats", self.live.repeats, crate::limits::MAX_TRIALS)?;
+        let live_repeats = live.as_ref().map_or(0, |(l, _)| l.repeats);
+        if live.is_some() {
+            crate::limits::check_count("live.repeats", live_repeats, crate::limits::MAX_TRIALS)?;
+        }
         // Every trial's outcome (one decision per threshold) is held until its part is
         // summarised: at most 96 bytes plus one decision per threshold.
         let per_trial = 96 + theta.len() as u128 * std::mem::size_of::<crate::Decision>() as u128;
@@ -478,9 +561,10 @@ impl HandSweepConfig {
             self.simulated.trials as u128 * per_trial,
             &format!("{} trials x {per_trial} bytes", self.simulated.trials),
         )?;
-        let live_theta = match &self.live.theta {
+        let live_theta = match live.as_ref().and_then(|(l, _)| l.theta.as_ref()) {
             Some(t) => check_thresholds("live.theta", t)?,
-            None => theta.clone(),
+            None if live.is_some() => theta.clone(),
+            None => Vec::new(),
         };
         Ok(ResolvedHandSweep {
             dataset: self.dataset.clone(),
@@ -488,17 +572,20 @@ impl HandSweepConfig {
             object_model: self.object_model,
             theta,
             policies: self.policies.clone(),
-            initial_deg: initial.iter().map(|&c| axis.value(c)).collect(),
+            initial_values: initial.iter().map(|&c| axis.value(c)).collect(),
             initial,
             stop_in_initial: self.stop_in_initial,
             max_contacts: self.max_contacts,
             seed: self.seed,
             unvisited: self.intrinsic.unvisited,
-            info_gain: self.info_gain.clone(),
+            info_gain: InfoGainConfig {
+                resimulated: Some(resimulated),
+                ..self.info_gain.clone()
+            },
             trials: self.simulated.trials,
-            live_repeats: self.live.repeats,
+            live_repeats,
             live_theta,
-            live_simulator,
+            live_simulator: live.map(|(_, sim)| sim),
         })
     }
 }
@@ -506,6 +593,37 @@ impl HandSweepConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn parse(text: &str) -> HandSweepConfig {
+        #[derive(Deserialize)]
+        enum F {
+            Hand(HandSweepConfig),
+        }
+        let F::Hand(c) = parse_config(text, std::path::Path::new("x.ron")).unwrap();
+        c
+    }
+
+    #[test]
+    fn live_is_auto_off_or_on_and_initial_deg_is_an_alias() {
+        assert_eq!(parse("Hand()").live, LiveSetting::Auto);
+        assert_eq!(parse("Hand(live: None)").live, LiveSetting::Off);
+        let on = parse("Hand(live: (repeats: 3))").live;
+        assert!(
+            matches!(&on, LiveSetting::On(l) if l.repeats == 3),
+            "{on:?}"
+        );
+        assert_eq!(parse("Hand(initial_deg: [12.0])").initial, vec![12.0]);
+        assert_eq!(parse("Hand(initial: [12.0])").initial, vec![12.0]);
+        // Written back, Auto is left out and Off is `None`, so both read back the same.
+        for c in [
+            parse("Hand()"),
+            parse("Hand(live: None)"),
+            parse("Hand(live: (repeats: 3))"),
+        ] {
+            let text = ron::to_string(&c).unwrap();
+            assert_eq!(parse(&format!("Hand{text}")), c, "{text}");
+        }
+    }
 
     #[test]
     fn thresholds_are_the_papers() {

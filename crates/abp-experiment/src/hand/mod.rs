@@ -65,7 +65,7 @@ pub use abp_loop::{
 };
 pub use checks::hand_checks;
 pub use config::{
-    HandSweepConfig, InfoGainConfig, IntrinsicConfig, LiveConfig, ResolvedHandSweep,
+    HandSweepConfig, InfoGainConfig, IntrinsicConfig, LiveConfig, LiveSetting, ResolvedHandSweep,
     SimulatedConfig, hand_thresholds, initial_classes, orientation_axis,
 };
 pub use environment::ReplayHandEnvironment;
@@ -103,18 +103,24 @@ pub fn finalize(
     let checks = hand_checks(results);
     let t = &manifest.timings;
     let secs = |v: Option<f64>| v.map_or("n/a".to_string(), |s| format!("{s:.2} s"));
+    let (axis_name, axis_unit) = match manifest.space.location().axes() {
+        [axis] => (axis.name.as_str(), axis.unit.as_str()),
+        _ => ("action", ""),
+    };
     let mut report = Report::new(
         "abp hand sweep (paper 002)",
         &format!(
             "Active object exploration with a robotic hand (paper 002). Data set {} (checksum {}), \
-             {} orientations x {} objects; belief over the objects only, grasps scored by the {:?} \
-             histogram model; policies {}; initial exploration {:?} deg ({}), cap {} grasps; \
-             simulated environment: {} trials per threshold; live hand simulator: {} explorations \
-             per object, policy and threshold; intrinsic motivation with unvisited orientations {:?}; \
-             information gain with {} predictor rows per (orientation, object); seed {}, source revision {}.",
+             {} actions on axis `{}` ({}) x {} objects; belief over the objects only, contacts scored by the {:?} \
+             histogram model; policies {}; initial exploration {:?} {} ({}), cap {} contacts; \
+             simulated environment: {} trials per threshold; live hand simulator: {}; \
+             intrinsic motivation with unvisited actions {:?}; \
+             information gain with {} predictor rows per (action, object); seed {}, source revision {}.",
             manifest.dataset_dir.display(),
             manifest.dataset_checksum,
             manifest.space.n_loc(),
+            axis_name,
+            axis_unit,
             manifest.space.n_id(),
             config.object_model,
             config
@@ -123,7 +129,8 @@ pub fn finalize(
                 .map(|p| p.name())
                 .collect::<Vec<_>>()
                 .join(", "),
-            config.initial_deg,
+            config.initial_values,
+            axis_unit,
             if config.stop_in_initial {
                 "the stop rule applies during it"
             } else {
@@ -131,9 +138,16 @@ pub fn finalize(
             },
             config.max_contacts,
             config.trials,
-            config.live_repeats,
+            if config.live_simulator.is_some() {
+                format!(
+                    "{} explorations per object, policy and threshold",
+                    config.live_repeats
+                )
+            } else {
+                "off (no shipped simulator matches the data set, or `live: None`)".to_string()
+            },
             config.unvisited,
-            usize::from(config.info_gain.training_rows) + config.info_gain.resimulated,
+            usize::from(config.info_gain.training_rows) + config.info_gain.resimulated.unwrap_or(0),
             config.seed,
             manifest.git_revision.as_deref().unwrap_or("unknown"),
         ),
@@ -152,9 +166,9 @@ pub fn finalize(
         && config.max_contacts as usize <= manifest.space.n_loc()
     {
         report.paragraph(&format!(
-            "Reading of intrinsic motivation: unvisited orientations are Novel (interest +inf) and a trial \
-             ends within {} grasps, at most the {} orientations, so [P002 Eq. 9] never compares remembered \
-             interests: intrinsic motivation visits unvisited orientations in random order (random \
+            "Reading of intrinsic motivation: unvisited actions are Novel (interest +inf) and a trial \
+             ends within {} contacts, at most the {} actions, so [P002 Eq. 9] never compares remembered \
+             interests: intrinsic motivation visits unvisited actions in random order (random \
              exploration without repeats). See docs/experiments.md for the other readings.",
             config.max_contacts,
             manifest.space.n_loc()

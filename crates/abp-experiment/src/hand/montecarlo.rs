@@ -15,7 +15,7 @@ use std::sync::Arc;
 use abp_core::{ClassSpace, ContactSet, Identity, derive_seed, stream_rng};
 use abp_filter::Belief;
 use abp_policy::ActionPolicy;
-use abp_sim::{HandSim, ReplayHand, ReplayIndex};
+use abp_sim::{HandSim, ReplayIndex};
 use rand::RngExt;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -293,8 +293,7 @@ pub fn run_simulated(
     observer: &dyn SweepObserver,
 ) -> Result<HandBlock> {
     let n_id = setup.model.n_objects();
-    let replay = ReplayHand::new(Arc::clone(&split.index), 0)?;
-    let make_env = || ReplayHandEnvironment::new(replay.clone(), &split.table);
+    let make_env = || ReplayHandEnvironment::new(Arc::clone(&split.index), &split.table);
     let start = |env: &mut ReplayHandEnvironment<'_>, trial: u64| -> Result<usize> {
         let object = replay_object(setup.seed, trial, n_id);
         env.start(object, derive_seed(setup.seed, &[REPLAY_KEY, trial]))?;

@@ -6,7 +6,7 @@
 use abp_sim::{Recipe, Simulator};
 
 use super::checks::hand_effects;
-use super::{HandSweepConfig, run_hand_sweep};
+use super::{HandSweepConfig, LiveConfig, LiveSetting, run_hand_sweep};
 use crate::Result;
 use crate::evidence::{
     EvidenceOutcome, RepeatPlan, RunEvidence, plan_runs, recordings, write_evidence,
@@ -43,8 +43,23 @@ pub fn run_hand_repeats(
     let mut seconds = 0.0;
     for (key, source) in plan_runs(plan, &sources, config.seed) {
         let mut c = config.clone();
-        if matches!(source, DatasetSource::Dir(_)) && c.live.simulator.is_none() {
-            c.live.simulator.clone_from(&recipe_live);
+        if matches!(source, DatasetSource::Dir(_))
+            && let Some(sim) = &recipe_live
+        {
+            match &mut c.live {
+                LiveSetting::Off => {}
+                LiveSetting::On(l) => {
+                    if l.simulator.is_none() {
+                        l.simulator = Some(sim.clone());
+                    }
+                }
+                auto @ LiveSetting::Auto => {
+                    *auto = LiveSetting::On(LiveConfig {
+                        simulator: Some(sim.clone()),
+                        ..LiveConfig::default()
+                    });
+                }
+            }
         }
         c.dataset = source;
         c.seed = key.run_seed;

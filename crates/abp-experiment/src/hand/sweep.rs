@@ -206,14 +206,15 @@ impl Job {
 
 fn jobs(config: &ResolvedHandSweep, n_objects: usize) -> Vec<(PartSpec, Job)> {
     let mut jobs = Vec::new();
-    for (environment, theta, trials) in [
-        (HandEnvironmentKind::Simulated, &config.theta, config.trials),
-        (
+    let mut environments = vec![(HandEnvironmentKind::Simulated, &config.theta, config.trials)];
+    if config.live_simulator.is_some() {
+        environments.push((
             HandEnvironmentKind::Live,
             &config.live_theta,
             config.live_repeats * n_objects,
-        ),
-    ] {
+        ));
+    }
+    for (environment, theta, trials) in environments {
         for &policy in &config.policies {
             let mut push = |file: String, theta: Vec<f64>| {
                 let job = Job {
@@ -307,15 +308,15 @@ pub fn prepare_hand(config: &HandSweepConfig, datasets_root: &Path) -> Result<Pr
 /// re-simulated grasps as configured).
 pub fn hand_predictor(prepared: &PreparedHand) -> Result<abp_policy::ContactPredictor> {
     let c = &prepared.config;
-    let extra = if c.info_gain.resimulated > 0 {
-        Some(resimulate(
-            &c.live_simulator,
+    let resimulated = c.info_gain.resimulated.unwrap_or(0);
+    let extra = match &c.live_simulator {
+        Some(sim) if resimulated > 0 => Some(resimulate(
+            sim,
             &prepared.dataset.space,
-            c.info_gain.resimulated,
+            resimulated,
             c.seed,
-        )?)
-    } else {
-        None
+        )?),
+        _ => None,
     };
     let mut sets = Vec::new();
     if c.info_gain.training_rows {
@@ -390,7 +391,12 @@ impl Sweep for HandSweep {
         self.live = pending
             .iter()
             .any(|j| j.environment == HandEnvironmentKind::Live)
-            .then(|| LiveHand::new(&self.prepared.config.live_simulator))
+            .then(|| {
+                let sim = self.prepared.config.live_simulator.as_ref();
+                LiveHand::new(sim.ok_or_else(|| ExperimentError::Internal {
+                    what: "a live part without a live simulator".into(),
+                })?)
+            })
             .transpose()?;
         Ok(())
     }
