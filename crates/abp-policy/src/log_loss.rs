@@ -202,7 +202,7 @@ impl ActionPolicy for LogLossActions {
             });
         }
         let chosen = step - self.initial.actions().len();
-        if self.alternate && chosen % 2 == 0 {
+        if self.alternate && chosen.is_multiple_of(2) {
             let all = self.untaken.best(usize::MAX, |_| Ok(0.0))?;
             return Ok(all[rng.random_range(0..all.len())].1);
         }

@@ -276,6 +276,10 @@ impl ExploreConfig {
 }
 
 /// Whether `text` is an `Explore(...)` config (rather than a `SweepFile`).
+/// Leading `//` comment lines and blank lines are skipped.
 pub fn is_explore(text: &str) -> bool {
-    text.trim_start().starts_with("Explore")
+    text.lines()
+        .map(str::trim_start)
+        .find(|l| !l.is_empty() && !l.starts_with("//"))
+        .is_some_and(|l| l.starts_with("Explore"))
 }

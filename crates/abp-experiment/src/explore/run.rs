@@ -357,6 +357,11 @@ mod tests {
     #[test]
     fn the_candidate_explorers_run_are_calibrated_and_checked() {
         let text = include_str!("../../configs/palpation-candidates.ron");
+        assert!(
+            crate::explore::is_explore(text),
+            "a commented file is an Explore config"
+        );
+        assert!(!crate::explore::is_explore("// Explore\nHand()"));
         let config = ExploreConfig {
             trials: 60,
             calibration_trials: 10,
