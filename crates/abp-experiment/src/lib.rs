@@ -92,9 +92,3 @@ pub mod dataset_report {
     pub use crate::reports::dataset::*;
 }
 
-/// Old path of [`check::Check`] and [`check::checks_text`], kept while
-/// `experiments/explore/checks.rs` still names it (another branch edits that
-/// file); code of the crate names `crate::check`.
-pub mod report {
-    pub use crate::check::{Check, checks_text};
-}

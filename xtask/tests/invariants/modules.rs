@@ -90,30 +90,24 @@ fn graph() -> BTreeMap<String, BTreeSet<String>> {
 
 /// The public names `lib.rs` gathers from several layers; code of the crate
 /// names the modules themselves.
-const FACADES: [&str; 7] = [
+const FACADES: [&str; 6] = [
     "solid",
     "rl",
     "hand",
     "explore",
     "dataset_report",
     "config",
-    "report",
 ];
 
 /// Files that still name a facade of leaf modules only, because another branch
 /// edits them this session: `crate::config::DatasetSource` is
 /// `crate::source::DatasetSource`, `crate::report::Check` is `crate::check::Check`.
-const PENDING: [(&str, &str); 2] = [
-    ("experiments/explore/setup.rs", "config"),
-    ("experiments/explore/checks.rs", "report"),
-];
 
 fn named_facades(f: &Path, paths: &BTreeSet<String>) -> Vec<String> {
     let rel = f.strip_prefix(src()).unwrap().to_str().unwrap().to_string();
     paths
         .iter()
         .filter(|p| FACADES.contains(&p.as_str()))
-        .filter(|p| !PENDING.contains(&(rel.as_str(), p.as_str())))
         .map(|p| format!("{rel} uses crate::{p}"))
         .collect()
 }

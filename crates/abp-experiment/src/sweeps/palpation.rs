@@ -44,6 +44,17 @@ pub fn run_explore(config: &ExploreConfig, workspace: &Path, out: &Path) -> Resu
     run_explore_in(config, &workspace.join("datasets"), out)
 }
 
+/// [`run_explore`] on a pool of `threads` workers (`None`: one per core); the
+/// results do not depend on the number.
+pub fn run_explore_threads(
+    config: &ExploreConfig,
+    workspace: &Path,
+    out: &Path,
+    threads: Option<usize>,
+) -> Result<ExploreOutcome> {
+    crate::pool::build_pool(threads)?.install(|| run_explore(config, workspace, out))
+}
+
 #[cfg(test)]
 mod tests {
     use std::path::PathBuf;
@@ -113,6 +124,32 @@ mod tests {
         );
         assert!(report.contains("untaken actions of best expected gain"));
         let _ = std::fs::remove_dir_all(&tmp);
+    }
+
+    #[test]
+    fn the_candidate_explorers_run_are_calibrated_and_checked() {
+        let text = include_str!("../../configs/palpation-candidates.ron");
+        let config = ExploreConfig {
+            trials: 60,
+            calibration_trials: 10,
+            theta: vec![0.5, 0.999],
+            ..ExploreConfig::from_ron(text, Path::new("palpation-candidates.ron")).unwrap()
+        };
+        let tmp = tempfile::tempdir().unwrap();
+        let o = run_explore_in(&config, &root(), tmp.path()).unwrap();
+        let n = config.policies.len();
+        assert_eq!(o.rows.len(), n * 2);
+        // Every policy but random is calibrated and has both checks.
+        assert_eq!(o.calibration.len(), n - 1);
+        assert!(
+            o.calibration
+                .iter()
+                .all(|c| c.overall.0.is_finite() && c.overall.1.is_finite())
+        );
+        assert_eq!(o.checks.len(), 2 * (n - 1));
+        let report = std::fs::read_to_string(tmp.path().join("report.html")).unwrap();
+        assert!(report.contains("info-gain-blocked draws among the"));
+        assert!(report.contains("below 1"));
     }
 
     #[test]

@@ -114,6 +114,11 @@ pub struct ExploreSetup {
     pub candidates: usize,
     /// Whether that count was set by the held-out rule (else by the config).
     pub candidates_by_rule: bool,
+    /// How many actions info-gain-blocked draws among (the same rule on rows
+    /// held out in recording order).
+    pub blocked_candidates: usize,
+    /// The tempered predictor's likelihood exponent per action.
+    pub temperatures: Vec<f64>,
     /// The initial exploration (action indices).
     pub initial: Vec<usize>,
     /// The cap on contacts per trial.
@@ -156,6 +161,8 @@ pub(crate) fn explore_run(config: &ExploreConfig, datasets_root: &Path) -> Resul
             best_fixed: s.best_fixed,
             candidates: s.candidates,
             candidates_by_rule: s.candidates_by_rule,
+            blocked_candidates: s.blocked_candidates,
+            temperatures: s.temperatures,
             initial: s.initial,
             max_contacts: s.max_contacts,
         },

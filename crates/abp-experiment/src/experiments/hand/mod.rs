@@ -65,7 +65,7 @@ pub use abp_loop::{
 pub use checks::hand_checks;
 pub(crate) use checks::hand_effects;
 pub use config::{
-    HandSweepConfig, InfoGainConfig, IntrinsicConfig, LiveConfig, ResolvedHandSweep,
+    HandSweepConfig, InfoGainConfig, IntrinsicConfig, LiveConfig, LiveSetting, ResolvedHandSweep,
     SimulatedConfig, hand_thresholds, initial_classes, orientation_axis,
 };
 pub use environment::ReplayHandEnvironment;

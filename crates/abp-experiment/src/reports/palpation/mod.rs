@@ -83,6 +83,13 @@ pub(crate) fn write_palpation(
             "set by the config's robust_candidates"
         }
     ));
+    report.paragraph(&format!(
+        "info-gain-blocked draws among the {} best (the same rule on training rows held out in recording order: \
+         each half of every class's training contacts scored by a model of the other half). \
+         Likelihood exponents of the tempered predictor (log-loss fit on the held-out training rows): {}.",
+        s.blocked_candidates,
+        temperature_summary(&s.temperatures)
+    ));
     report.heading("Summary");
     let header: Vec<String> = ["policy", "theta", "mean contacts", "error", "capped"]
         .map(String::from)
@@ -146,4 +153,19 @@ pub(crate) fn write_palpation(
     }
     write_atomic(&out_dir.file("report.html"), report.html().as_bytes())?;
     Ok(())
+}
+
+/// Minimum, median and maximum of the fitted likelihood exponents, and how many are below 1.
+fn temperature_summary(t: &[f64]) -> String {
+    let mut v = t.to_vec();
+    v.sort_by(f64::total_cmp);
+    match (v.first(), v.last()) {
+        (Some(lo), Some(hi)) => format!(
+            "min {lo:.3}, median {:.3}, max {hi:.3}; {} of {} below 1",
+            v[v.len() / 2],
+            v.iter().filter(|&&x| x < 1.0).count(),
+            v.len()
+        ),
+        _ => "none".into(),
+    }
 }

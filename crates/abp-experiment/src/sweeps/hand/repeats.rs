@@ -8,7 +8,7 @@ use abp_sim::{Recipe, Simulator};
 use super::run_hand_sweep;
 use crate::Result;
 use crate::evidence::{EvidenceOutcome, RepeatPlan, RunEvidence};
-use crate::experiments::hand::{HandSweepConfig, hand_effects};
+use crate::experiments::hand::{HandSweepConfig, LiveConfig, LiveSetting, hand_effects};
 use crate::observer::SweepObserver;
 use crate::reports::evidence::write_evidence;
 use crate::runner::SweepOptions;
@@ -37,8 +37,23 @@ pub fn run_hand_repeats(
     let mut seconds = 0.0;
     for run in planned {
         let mut c = config.clone();
-        if matches!(run.source, DatasetSource::Dir(_)) && c.live.simulator.is_none() {
-            c.live.simulator.clone_from(&recipe_live);
+        if matches!(run.source, DatasetSource::Dir(_))
+            && let Some(sim) = &recipe_live
+        {
+            match &mut c.live {
+                LiveSetting::Off => {}
+                LiveSetting::On(l) => {
+                    if l.simulator.is_none() {
+                        l.simulator = Some(sim.clone());
+                    }
+                }
+                auto @ LiveSetting::Auto => {
+                    *auto = LiveSetting::On(LiveConfig {
+                        simulator: Some(sim.clone()),
+                        ..LiveConfig::default()
+                    });
+                }
+            }
         }
         c.dataset = run.source;
         c.seed = run.key.run_seed;
