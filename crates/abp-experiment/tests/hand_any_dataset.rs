@@ -60,7 +60,7 @@ fn hand_runs_on_palpation_data_without_a_live_environment() {
         report.contains("axis `action` (index)"),
         "report names the axis"
     );
-    assert!(!report.contains("live: "), "no live checks");
+    assert!(!report.contains("live: intrinsic"), "no live checks");
 }
 
 #[test]

@@ -51,6 +51,7 @@ mod checks;
 mod config;
 mod environment;
 mod figures;
+mod live_setting;
 mod montecarlo;
 mod policy;
 mod predictor;
