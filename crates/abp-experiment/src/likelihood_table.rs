@@ -3,10 +3,13 @@
 //! Row `t` holds `exp(log P(z_t | c_n) - max_n log P(z_t | c_n))` for every joint
 //! class: the likelihood of [P000 Eq. 2] up to a per-row constant, which
 //! cancels in the normalisation of [P000 Eq. 3]. Exponentiating once per recorded
-//! contact instead of once per use makes each Bayes update a multiply-add.
+//! contact instead of once per use makes each Bayes update a multiply-add. Values whose
+//! `f32` rounds to zero (below `exp(-110)` of the row's max) are zero, never subnormal
+//! arithmetic for a class that is out of the running anyway.
 
+use abp_core::ContactSet;
 use abp_filter::{CheckedRow, LikelihoodRows};
-use abp_model::LikelihoodMatrix;
+use abp_model::{HistogramModel, LikelihoodMatrix, ModelError, linear_likelihood_row};
 
 use crate::{ExperimentError, Result};
 
@@ -17,8 +20,26 @@ pub struct LikelihoodTable {
 }
 
 impl LikelihoodTable {
-    /// Exponentiates a log-likelihood matrix row by row (max-subtracted), rows
-    /// in parallel (rayon), straight into the single-precision table.
+    /// The rows of every contact of `set` under `model`, computed and exponentiated in
+    /// one pass per block of contacts ([`HistogramModel::linear_likelihood_rows`]: the
+    /// `f64` log-likelihood matrix is never stored).
+    pub fn from_model(model: &HistogramModel, set: &ContactSet) -> Result<Self> {
+        let cols = model.n_classes();
+        let data = model.linear_likelihood_rows(set).map_err(|e| match e {
+            ModelError::NonFiniteLikelihood { row } => {
+                ExperimentError::NonFiniteLikelihood { row }
+            }
+            other => other.into(),
+        })?;
+        // Checked once here, so the Bayes updates of the replay trust the rows.
+        Ok(Self {
+            rows: LikelihoodRows::from_f32(cols, data)?,
+        })
+    }
+
+    /// Exponentiates a log-likelihood matrix row by row (max-subtracted, with
+    /// [`linear_likelihood_row`], the same function as [`LikelihoodTable::from_model`]),
+    /// rows in parallel (rayon), straight into the single-precision table.
     pub fn from_log(matrix: &LikelihoodMatrix) -> Result<Self> {
         use rayon::prelude::*;
         let (rows, cols) = (matrix.rows(), matrix.cols());
@@ -29,39 +50,18 @@ impl LikelihoodTable {
             });
         }
         let mut data = vec![0.0f32; rows * cols];
-        data.par_chunks_mut(cols)
+        let results: Vec<std::result::Result<f64, ModelError>> = data
+            .par_chunks_mut(cols)
             .zip(matrix.as_slice().par_chunks(cols))
             .enumerate()
-            .try_for_each(|(t, (out, row))| {
-                let max = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                if !max.is_finite() {
-                    return Err(ExperimentError::NonFiniteLikelihood { row: t });
-                }
-                // Entries below 1e-300 are flushed to 0: subnormal arithmetic is slow,
-                // and such a class is out of the running for the rest of the episode anyway.
-                for (o, &ll) in out.iter_mut().zip(row) {
-                    let v = (ll - max).exp();
-                    *o = if v < 1e-300 { 0.0 } else { v as f32 };
-                }
-                Ok(())
-            })
-            .map_err(|e| match e {
-                // The first failing row in table order, whatever the thread schedule.
-                ExperimentError::NonFiniteLikelihood { .. } => {
-                    let t = (0..rows)
-                        .find(|&t| {
-                            !matrix
-                                .row(t)
-                                .iter()
-                                .copied()
-                                .fold(f64::NEG_INFINITY, f64::max)
-                                .is_finite()
-                        })
-                        .unwrap_or(0);
-                    ExperimentError::NonFiniteLikelihood { row: t }
-                }
-                other => other,
-            })?;
+            .map(|(t, (out, row))| linear_likelihood_row(row, out, t))
+            .collect();
+        // The first failing row in table order, whatever the thread schedule.
+        if let Some(Err(ModelError::NonFiniteLikelihood { row })) =
+            results.into_iter().find(|r| r.is_err())
+        {
+            return Err(ExperimentError::NonFiniteLikelihood { row });
+        }
         // Checked once here, so the Bayes updates of the replay trust the rows.
         Ok(Self {
             rows: LikelihoodRows::from_f32(cols, data)?,

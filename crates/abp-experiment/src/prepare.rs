@@ -87,11 +87,9 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
     mark("dataset checksum");
     let model = HistogramModel::train(&dataset.space, &dataset.train, &params)?;
     mark("train model");
-    let matrix = model.likelihood_matrix(&dataset.test)?;
-    mark("likelihood matrix");
-    let table = LikelihoodTable::from_log(&matrix)?;
-    drop(matrix);
-    mark("likelihood table");
+    // The likelihood matrix and its exponentiated table in one fused pass.
+    let table = LikelihoodTable::from_model(&model, &dataset.test)?;
+    mark("likelihood matrix + table (fused)");
     let setup = ReplaySetup {
         space: dataset.space.clone(),
         index: Arc::new(ReplayIndex::new(

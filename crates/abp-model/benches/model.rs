@@ -6,6 +6,8 @@ use std::hint::black_box;
 use abp_core::{ClassSpace, ContactSet, JointClass, stream_rng};
 use abp_model::{HistogramModel, HistogramParams};
 use criterion::{Criterion, criterion_group, criterion_main};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 use rand::RngExt;
 
 const SAMPLES: usize = 50;
@@ -40,6 +42,49 @@ fn synthetic(space: &ClassSpace, seed: u64) -> ContactSet {
     ContactSet::new(SAMPLES, CHANNELS, values, classes).unwrap()
 }
 
+/// The dense formulation the sparse kernel replaced: per-contact bin counts times the
+/// whole table with faer's GEMM (counts precomputed: only the product is timed).
+struct DenseCounts {
+    rows: usize,
+    width: usize,
+    counts: Vec<f64>,
+}
+
+impl DenseCounts {
+    fn new(model: &HistogramModel, set: &ContactSet) -> Self {
+        let (bins, channels) = (model.bins(), model.channels());
+        let width = bins * channels;
+        let mut counts = vec![0.0; set.len() * width];
+        let per = model.samples() * channels;
+        for (row, contact) in counts.chunks_exact_mut(width).zip(set.values().chunks_exact(per)) {
+            for sample in contact.chunks_exact(channels) {
+                for (k, &v) in sample.iter().enumerate() {
+                    row[k * bins + model.bin_of(k, v)] += 1.0;
+                }
+            }
+        }
+        Self {
+            rows: set.len(),
+            width,
+            counts,
+        }
+    }
+
+    fn product(&self, model: &HistogramModel, par: Par) -> Vec<f64> {
+        let n = model.n_classes();
+        let mut out = vec![0.0; self.rows * n];
+        matmul(
+            MatMut::from_row_major_slice_mut(&mut out, self.rows, n),
+            Accum::Replace,
+            MatRef::from_row_major_slice(&self.counts, self.rows, self.width),
+            MatRef::from_row_major_slice(model.log_table(), self.width, n),
+            1.0 / (model.samples() * model.channels()) as f64,
+            par,
+        );
+        out
+    }
+}
+
 fn benches(c: &mut Criterion) {
     let space = space();
     let train = synthetic(&space, 1);
@@ -50,16 +95,39 @@ fn benches(c: &mut Criterion) {
     c.bench_function("likelihood_matrix 10k taps x 1k classes", |b| {
         b.iter(|| model.likelihood_matrix(black_box(&test)).unwrap())
     });
-    faer::set_global_parallelism(faer::Par::Seq);
-    c.bench_function("likelihood_matrix 10k taps x 1k classes, one thread", |b| {
-        b.iter(|| model.likelihood_matrix(black_box(&test)).unwrap())
+    c.bench_function("linear_likelihood_rows 10k taps x 1k classes (matrix + table)", |b| {
+        b.iter(|| model.linear_likelihood_rows(black_box(&test)).unwrap())
     });
-    faer::set_global_parallelism(faer::Par::rayon(0));
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    c.bench_function("likelihood_matrix 10k taps x 1k classes, one thread", |b| {
+        b.iter(|| one.install(|| model.likelihood_matrix(black_box(&test)).unwrap()))
+    });
+    let dense = DenseCounts::new(&model, &test);
+    c.bench_function("faer dense GEMM 10k taps x 1k classes (the previous kernel)", |b| {
+        b.iter(|| dense.product(&model, Par::rayon(0)))
+    });
+    c.bench_function("faer dense GEMM 10k taps x 1k classes, one thread", |b| {
+        b.iter(|| dense.product(&model, Par::Seq))
+    });
     let mut out = vec![0.0; model.n_classes()];
     c.bench_function("log_likelihood one contact x 1k classes", |b| {
         b.iter(|| {
             model
                 .log_likelihood_into(black_box(test.contact(17)), &mut out)
+                .unwrap();
+            black_box(&out);
+        })
+    });
+    // The same over 64 different contacts in turn (a replay: the table rows come from L3).
+    let mut t = 0;
+    c.bench_function("log_likelihood one contact x 1k classes, contacts in turn", |b| {
+        b.iter(|| {
+            t = (t + 97) % test.len();
+            model
+                .log_likelihood_into(black_box(test.contact(t)), &mut out)
                 .unwrap();
             black_box(&out);
         })

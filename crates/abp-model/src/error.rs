@@ -62,6 +62,14 @@ pub enum ModelError {
         found: usize,
     },
 
+    /// A log-likelihood row has no finite maximum (every class impossible, or NaN), so it
+    /// cannot be scaled into a likelihood row.
+    #[error("log-likelihood row {row} has no finite maximum")]
+    NonFiniteLikelihood {
+        /// Row (contact) index.
+        row: usize,
+    },
+
     /// Reading or writing a model file failed.
     #[error("model file {}: {source}", file.display())]
     Io {

@@ -4,7 +4,9 @@ mod binning;
 mod error;
 mod held_out;
 mod io;
+mod kernel;
 mod likelihood;
+mod linear;
 mod matrix;
 mod model;
 mod params;
@@ -12,6 +14,7 @@ mod train;
 
 pub use error::{ModelError, Result};
 pub use held_out::held_out_rows;
+pub use linear::linear_likelihood_row;
 pub use matrix::LikelihoodMatrix;
 pub use model::HistogramModel;
 pub use params::{

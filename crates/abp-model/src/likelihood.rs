@@ -2,10 +2,8 @@
 
 use abp_core::ContactRef;
 
+use crate::kernel::{AccumulateRows, ROW_BATCH, dispatch, for_each_occupied};
 use crate::{HistogramModel, ModelError, Result};
-
-/// Bins counted per pass over a channel's samples (stack buffer, no allocation).
-const BIN_CHUNK: usize = 128;
 
 impl HistogramModel {
     /// Writes `log P(z | c_n)` of contact `contact` for every joint class into `out`
@@ -14,7 +12,8 @@ impl HistogramModel {
     /// [P000 Eq. 2]: the mean over samples `j` and channels `k` of
     /// `log P(b_k(j) | c_n, k)`, where `b_k(j)` is the bin of `s_k(j)`. Samples are first
     /// counted per `(channel, bin)`; each occupied bin then adds its contiguous row of class
-    /// values, weighted by its count.
+    /// values, weighted by its count (SIMD, four rows per pass over `out`). The result is
+    /// bit-identical to row `t` of [`HistogramModel::likelihood_matrix`].
     ///
     /// # Errors
     /// [`ModelError::ShapeMismatch`] when the contact's samples or channels, or `out.len()`,
@@ -30,33 +29,29 @@ impl HistogramModel {
             });
         }
         out.fill(0.0);
-        let (bins, channels) = (self.bins(), self.channels);
-        let inv = 1.0 / (self.samples * channels) as f64;
-        let values = contact.values();
-        let mut counts = [0u32; BIN_CHUNK];
-        for k in 0..channels {
-            for start in (0..bins).step_by(BIN_CHUNK) {
-                let width = BIN_CHUNK.min(bins - start);
-                let counts = &mut counts[..width];
-                counts.fill(0);
-                for v in values.iter().skip(k).step_by(channels) {
-                    let b = self.binning.bin_of(k, *v).wrapping_sub(start);
-                    if b < width {
-                        counts[b] += 1;
-                    }
-                }
-                for (i, &c) in counts.iter().enumerate() {
-                    if c > 0 {
-                        let w = f64::from(c) * inv;
-                        let row_start = (k * bins + start + i) * n;
-                        let row = &self.log_table[row_start..row_start + n];
-                        for (o, &r) in out.iter_mut().zip(row) {
-                            *o += w * r;
-                        }
-                    }
-                }
+        let inv = 1.0 / (self.samples * self.channels) as f64;
+        let mut rows = [0usize; ROW_BATCH];
+        let mut weights = [0.0f64; ROW_BATCH];
+        let mut len = 0;
+        let table = &self.log_table[..];
+        let flush = |rows: &[usize], weights: &[f64], out: &mut [f64]| {
+            dispatch(AccumulateRows {
+                table,
+                rows,
+                weights,
+                out,
+            });
+        };
+        for_each_occupied(&self.binning, self.channels, inv, contact.values(), |row, w| {
+            rows[len] = row;
+            weights[len] = w;
+            len += 1;
+            if len == ROW_BATCH {
+                flush(&rows, &weights, out);
+                len = 0;
             }
-        }
+        });
+        flush(&rows[..len], &weights[..len], out);
         Ok(())
     }
 

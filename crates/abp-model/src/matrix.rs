@@ -1,19 +1,16 @@
-//! The batch likelihood matrix `log P(z_t | c_n)` of a contact set [P000 Eq. 2],
-//! computed as one dense matrix product with faer.
+//! The batch likelihood matrix `log P(z_t | c_n)` of a contact set [P000 Eq. 2], and
+//! its linear-domain form, computed block of contacts by block of contacts with the
+//! sparse SIMD kernel of `kernel.rs` (blocks in parallel with the `parallel` feature).
 
 use abp_core::ContactSet;
-use faer::linalg::matmul::matmul;
-use faer::{Accum, MatMut, MatRef};
 
+use crate::kernel::{BlockRows, SparseBlock, dispatch};
+use crate::linear::linear_likelihood_row;
 use crate::{HistogramModel, ModelError, Result};
 
-/// Bin-count rows per block of the matrix product (bounds the scratch to
-/// `BLOCK_ROWS * channels * bins` values, ~20 MB for 12 channels x 100 bins).
-const BLOCK_ROWS: usize = 2048;
-
-/// Largest scratch of bin counts (bytes): models with very many bins use fewer
-/// rows per block (the default sizes keep `BLOCK_ROWS`).
-const MAX_SCRATCH_BYTES: usize = 256 << 20;
+/// Contacts per block: the block's rows (`32 x 1,000` f64 = 256 KB at SOLID size)
+/// stay in L2 for the step that consumes them.
+const BLOCK_CONTACTS: usize = 32;
 
 /// A row-major `[rows, cols]` matrix of log-likelihoods: row `t` holds
 /// `log P(z_t | c_n)` of contact `t` for every joint class `n` (class-space order,
@@ -74,59 +71,100 @@ impl LikelihoodMatrix {
 impl HistogramModel {
     /// Log-likelihoods of every contact of `set` for every joint class [P000 Eq. 2].
     ///
-    /// Computed as `counts x table / (samples * channels)`: the per-contact bin-count matrix
-    /// `[contacts, channels*bins]` times the log-probability table `[channels*bins, classes]`,
-    /// one faer matrix product per block of 2048 contacts. The product runs with faer's
-    /// global parallelism (`faer::get_global_parallelism()`: with this crate's `parallel`
-    /// feature, rayon over all threads by default; without it, one thread; set `faer::set_global_parallelism(faer::Par::Seq)` when calling from inside
-    /// an outer parallel loop). Row `t` equals [`HistogramModel::log_likelihood`] of contact
-    /// `t` up to rounding.
-    ///
-    /// # Panics
-    /// If faer's global parallelism was disabled with `faer::disable_global_parallelism()`.
+    /// Row `t` is bit-identical to [`HistogramModel::log_likelihood`] of contact `t`:
+    /// both add the table rows of the contact's occupied `(channel, bin)` pairs in the
+    /// same order (the sparse form of `counts [contacts, channels*bins] x table
+    /// [channels*bins, classes] / (samples * channels)`). With the `parallel` feature the
+    /// blocks of contacts run on rayon's pool; the values do not depend on the thread count.
     ///
     /// # Errors
     /// [`ModelError::ShapeMismatch`] when the set's samples or channels differ from the model's.
     pub fn likelihood_matrix(&self, set: &ContactSet) -> Result<LikelihoodMatrix> {
-        self.check_contact_shape(set.samples(), set.channels())?;
         let n = self.n_classes();
-        let (bins, channels) = (self.bins(), self.channels);
-        let width = channels * bins;
-        let per = self.samples * channels;
-        let alpha = 1.0 / per as f64;
-        let table = MatRef::from_row_major_slice(&self.log_table, width, n);
-        let par = faer::get_global_parallelism();
-
-        let block_rows = BLOCK_ROWS.min((MAX_SCRATCH_BYTES / (8 * width.max(1))).max(1));
         let mut data = vec![0.0; set.len() * n];
-        let mut counts = vec![0.0; block_rows.min(set.len()) * width];
-        for (block, out) in data.chunks_mut(block_rows * n).enumerate() {
-            let rows = out.len() / n;
-            let first = block * block_rows;
-            let counts = &mut counts[..rows * width];
-            let values = &set.values()[first * per..(first + rows) * per];
-            for (row, contact) in counts.chunks_exact_mut(width).zip(values.chunks_exact(per)) {
-                // Zeroed right before counting, so the row is cache-hot.
-                row.fill(0.0);
-                for sample in contact.chunks_exact(channels) {
-                    for (k, &v) in sample.iter().enumerate() {
-                        row[k * bins + self.binning.bin_of(k, v)] += 1.0;
-                    }
-                }
-            }
-            matmul(
-                MatMut::from_row_major_slice_mut(out, rows, n),
-                Accum::Replace,
-                MatRef::from_row_major_slice(counts, rows, width),
-                table,
-                alpha,
-                par,
-            );
-        }
+        self.batch_rows(set, &mut data, |_, rows, out| {
+            out.copy_from_slice(rows);
+            Ok(())
+        })?;
         Ok(LikelihoodMatrix {
             rows: set.len(),
             cols: n,
             data,
         })
+    }
+
+    /// Linear-domain likelihood rows of every contact of `set`, row-major `[contacts,
+    /// classes]` `f32`: `exp(log P(z_t | c_n) - max_n log P(z_t | c_n))` [P000 Eq. 2] up to
+    /// the per-row constant, each row exponentiated by
+    /// [`linear_likelihood_row`](crate::linear_likelihood_row) right after the kernel
+    /// computed it (cache-hot; the `f64` matrix is never stored).
+    ///
+    /// # Errors
+    /// [`ModelError::ShapeMismatch`] when the set's shape differs from the model's;
+    /// [`ModelError::NonFiniteLikelihood`] for the first row (in row order) without a
+    /// finite maximum.
+    pub fn linear_likelihood_rows(&self, set: &ContactSet) -> Result<Vec<f32>> {
+        let n = self.n_classes();
+        let mut data = vec![0.0f32; set.len() * n];
+        if n == 0 {
+            return Ok(data);
+        }
+        self.batch_rows(set, &mut data, |first, rows, out| {
+            for (i, (row, out)) in rows.chunks_exact(n).zip(out.chunks_exact_mut(n)).enumerate() {
+                linear_likelihood_row(row, out, first + i)?;
+            }
+            Ok(())
+        })?;
+        Ok(data)
+    }
+
+    /// Computes the log-likelihood rows block by block and hands each block's rows
+    /// (`[contacts, classes]` f64) with its first row index to `emit`, together with the
+    /// matching chunk of `out` (`classes` values per contact). The first error in row
+    /// order is returned, whatever the thread schedule.
+    fn batch_rows<T: Send>(
+        &self,
+        set: &ContactSet,
+        out: &mut [T],
+        emit: impl Fn(usize, &[f64], &mut [T]) -> Result<()> + Sync,
+    ) -> Result<()> {
+        self.check_contact_shape(set.samples(), set.channels())?;
+        let n = self.n_classes();
+        debug_assert_eq!(out.len(), set.len() * n);
+        if n == 0 || set.is_empty() {
+            return Ok(());
+        }
+        let per = (self.samples * self.channels).max(1);
+        let run = |(index, (out, values)): (usize, (&mut [T], &[f64])),
+                   scratch: &mut (SparseBlock, Vec<f64>)| {
+            let (block, rows) = scratch;
+            block.fill(&self.binning, self.channels, per, values);
+            rows.resize(block.len() * n, 0.0);
+            dispatch(BlockRows {
+                table: &self.log_table,
+                block,
+                out: rows,
+            });
+            emit(index * BLOCK_CONTACTS, rows, out)
+        };
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            let results: Vec<Result<()>> = out
+                .par_chunks_mut(BLOCK_CONTACTS * n)
+                .zip(set.values().par_chunks(BLOCK_CONTACTS * per))
+                .enumerate()
+                .map_init(Default::default, |scratch, item| run(item, scratch))
+                .collect();
+            results.into_iter().collect()
+        }
+        #[cfg(not(feature = "parallel"))]
+        {
+            let mut scratch = Default::default();
+            out.chunks_mut(BLOCK_CONTACTS * n)
+                .zip(set.values().chunks(BLOCK_CONTACTS * per))
+                .enumerate()
+                .try_for_each(|item| run(item, &mut scratch))
+        }
     }
 }

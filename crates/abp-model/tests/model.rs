@@ -139,7 +139,8 @@ proptest! {
         }
     }
 
-    /// The faer batch product equals [P000 Eq. 2] evaluated per contact and per sample.
+    /// The batch kernel equals the single-contact kernel bit for bit, and both equal
+    /// [P000 Eq. 2] evaluated per contact and per sample.
     #[test]
     fn batch_matrix_equals_per_contact(case in cases()) {
         let model = case.model();
@@ -149,8 +150,8 @@ proptest! {
         for t in 0..test.len() {
             let single = model.log_likelihood(test.contact(t)).unwrap();
             let literal = direct(&model, test.contact(t).values());
+            prop_assert_eq!(matrix.row(t), &single[..]);
             for n in 0..model.n_classes() {
-                prop_assert!((matrix.row(t)[n] - single[n]).abs() < 1e-9);
                 prop_assert!((literal[n] - single[n]).abs() < 1e-9);
             }
         }

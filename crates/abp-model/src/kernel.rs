@@ -1,0 +1,225 @@
+//! The SIMD kernels of [P000 Eq. 2]: a contact's log-likelihood row is the weighted
+//! sum of the table rows of its occupied `(channel, bin)` pairs.
+//!
+//! A contact of 50 samples x 12 channels occupies at most 600 (about 180-240 in the
+//! SOLID data) of the 1,200 table rows, so both paths walk the sparse list of occupied
+//! rows instead of multiplying a dense count matrix. Every class value is summed in
+//! the same order with a separate multiply and add (no FMA), so the single-contact
+//! and the batch kernels give bit-identical rows whatever the SIMD width.
+//!
+//! The kernels are `pulp::WithSimd` operations: `pulp::Arch::dispatch` compiles the
+//! `with_simd` body once per instruction set (AVX-512, AVX2+FMA, scalar) and picks one
+//! at run time.
+
+use pulp::{Arch, Simd, WithSimd};
+
+use crate::binning::Binning;
+
+/// Bins counted per pass over a channel's samples (stack buffer, no allocation).
+const BIN_CHUNK: usize = 128;
+
+/// Occupied rows buffered before a single-contact accumulation pass.
+pub(crate) const ROW_BATCH: usize = 64;
+
+/// Accumulator vectors per class block of the batch kernel (8 x 4 = 32 classes with
+/// AVX2): enough to hide the add latency, few enough to stay in the 16 registers.
+const BLOCK_VECTORS: usize = 8;
+
+/// Calls `visit(row, weight)` for every occupied `(channel, bin)` row of a contact, in
+/// ascending `channel * bins + bin` order, with `weight = count / (samples * channels)`.
+#[inline]
+pub(crate) fn for_each_occupied(
+    binning: &Binning,
+    channels: usize,
+    inv: f64,
+    values: &[f64],
+    mut visit: impl FnMut(usize, f64),
+) {
+    let bins = binning.bins();
+    let mut counts = [0u32; BIN_CHUNK];
+    for k in 0..channels {
+        for start in (0..bins).step_by(BIN_CHUNK) {
+            let width = BIN_CHUNK.min(bins - start);
+            let counts = &mut counts[..width];
+            counts.fill(0);
+            for v in values.iter().skip(k).step_by(channels) {
+                let b = binning.bin_of(k, *v).wrapping_sub(start);
+                if b < width {
+                    counts[b] += 1;
+                }
+            }
+            for (i, &c) in counts.iter().enumerate() {
+                if c > 0 {
+                    visit(k * bins + start + i, f64::from(c) * inv);
+                }
+            }
+        }
+    }
+}
+
+/// `out[n] += w_i * table[row_i * n_classes + n]` for the buffered rows `i` in order
+/// (single-contact path: `out` stays in L1 while the rows stream in).
+pub(crate) struct AccumulateRows<'a> {
+    pub(crate) table: &'a [f64],
+    pub(crate) rows: &'a [usize],
+    pub(crate) weights: &'a [f64],
+    pub(crate) out: &'a mut [f64],
+}
+
+impl WithSimd for AccumulateRows<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> Self::Output {
+        let Self {
+            table,
+            rows,
+            weights,
+            out,
+        } = self;
+        let n = out.len();
+        let row = |i: usize| &table[rows[i] * n..rows[i] * n + n];
+        let mut i = 0;
+        // Four rows per pass over `out`: ((out + w0 r0) + w1 r1) + ..., the same order as
+        // one row per pass, with a quarter of the loads and stores of `out`.
+        while i + 4 <= rows.len() {
+            let (r0, r1, r2, r3) = (row(i), row(i + 1), row(i + 2), row(i + 3));
+            let w = [weights[i], weights[i + 1], weights[i + 2], weights[i + 3]];
+            let wv = w.map(|w| simd.splat_f64s(w));
+            let (o_head, o_tail) = S::as_mut_simd_f64s(out);
+            let (a, a_tail) = S::as_simd_f64s(r0);
+            let (b, b_tail) = S::as_simd_f64s(r1);
+            let (c, c_tail) = S::as_simd_f64s(r2);
+            let (d, d_tail) = S::as_simd_f64s(r3);
+            for ((((o, &a), &b), &c), &d) in o_head.iter_mut().zip(a).zip(b).zip(c).zip(d) {
+                let mut acc = simd.add_f64s(*o, simd.mul_f64s(wv[0], a));
+                acc = simd.add_f64s(acc, simd.mul_f64s(wv[1], b));
+                acc = simd.add_f64s(acc, simd.mul_f64s(wv[2], c));
+                *o = simd.add_f64s(acc, simd.mul_f64s(wv[3], d));
+            }
+            for (j, o) in o_tail.iter_mut().enumerate() {
+                *o = *o + w[0] * a_tail[j] + w[1] * b_tail[j] + w[2] * c_tail[j] + w[3] * d_tail[j];
+            }
+            i += 4;
+        }
+        for i in i..rows.len() {
+            let w = weights[i];
+            let wv = simd.splat_f64s(w);
+            let (o_head, o_tail) = S::as_mut_simd_f64s(out);
+            let (a, a_tail) = S::as_simd_f64s(row(i));
+            for (o, &a) in o_head.iter_mut().zip(a) {
+                *o = simd.add_f64s(*o, simd.mul_f64s(wv, a));
+            }
+            for (o, &a) in o_tail.iter_mut().zip(a_tail) {
+                *o += w * a;
+            }
+        }
+    }
+}
+
+/// The occupied rows of a block of contacts: contact `t`'s rows are
+/// `rows[offsets[t]..offsets[t + 1]]` (table row indices) with their weights.
+#[derive(Debug, Default)]
+pub(crate) struct SparseBlock {
+    pub(crate) rows: Vec<usize>,
+    pub(crate) weights: Vec<f64>,
+    pub(crate) offsets: Vec<usize>,
+}
+
+impl SparseBlock {
+    /// Fills the lists of the contacts in `values` (`per` values each).
+    pub(crate) fn fill(&mut self, binning: &Binning, channels: usize, per: usize, values: &[f64]) {
+        let inv = 1.0 / per as f64;
+        self.rows.clear();
+        self.weights.clear();
+        self.offsets.clear();
+        self.offsets.push(0);
+        for contact in values.chunks_exact(per) {
+            for_each_occupied(binning, channels, inv, contact, |row, w| {
+                self.rows.push(row);
+                self.weights.push(w);
+            });
+            self.offsets.push(self.rows.len());
+        }
+    }
+
+    /// Number of contacts in the block.
+    pub(crate) fn len(&self) -> usize {
+        self.offsets.len() - 1
+    }
+}
+
+/// The batch kernel: rows `out[t * n..(t + 1) * n]` of every contact `t` of a block,
+/// class block by class block, each block's sums held in registers while the contact's
+/// occupied table rows (a 1,200 x 32 slice of the table, L2-resident) are added in.
+pub(crate) struct BlockRows<'a> {
+    pub(crate) table: &'a [f64],
+    pub(crate) block: &'a SparseBlock,
+    pub(crate) out: &'a mut [f64],
+}
+
+impl WithSimd for BlockRows<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> Self::Output {
+        let Self { table, block, out } = self;
+        let contacts = block.len();
+        let n = out.len() / contacts.max(1);
+        let lanes = S::F64_LANES;
+        let wide = BLOCK_VECTORS * lanes;
+        let mut cb = 0;
+        while cb + wide <= n {
+            class_block::<S, BLOCK_VECTORS>(simd, table, block, n, cb, out);
+            cb += wide;
+        }
+        while cb + lanes <= n {
+            class_block::<S, 1>(simd, table, block, n, cb, out);
+            cb += lanes;
+        }
+        for t in 0..contacts {
+            let span = block.offsets[t]..block.offsets[t + 1];
+            for c in cb..n {
+                let mut acc = 0.0;
+                for (&r, &w) in block.rows[span.clone()].iter().zip(&block.weights[span.clone()]) {
+                    acc += w * table[r * n + c];
+                }
+                out[t * n + c] = acc;
+            }
+        }
+    }
+}
+
+/// Classes `cb..cb + V * lanes` of every contact of the block.
+#[inline(always)]
+fn class_block<S: Simd, const V: usize>(
+    simd: S,
+    table: &[f64],
+    block: &SparseBlock,
+    n: usize,
+    cb: usize,
+    out: &mut [f64],
+) {
+    let width = V * S::F64_LANES;
+    for t in 0..block.len() {
+        let span = block.offsets[t]..block.offsets[t + 1];
+        let mut acc = [simd.splat_f64s(0.0); V];
+        for (&r, &w) in block.rows[span.clone()].iter().zip(&block.weights[span]) {
+            let wv = simd.splat_f64s(w);
+            let start = r * n + cb;
+            let (seg, _) = S::as_simd_f64s(&table[start..start + width]);
+            for (a, &s) in acc.iter_mut().zip(seg) {
+                *a = simd.add_f64s(*a, simd.mul_f64s(wv, s));
+            }
+        }
+        let start = t * n + cb;
+        let (dst, _) = S::as_mut_simd_f64s(&mut out[start..start + width]);
+        dst.copy_from_slice(&acc);
+    }
+}
+
+/// Runs a kernel with the widest instruction set of this CPU.
+#[inline]
+pub(crate) fn dispatch<Op: WithSimd>(op: Op) -> Op::Output {
+    Arch::new().dispatch(op)
+}
