@@ -26,9 +26,7 @@ impl LikelihoodTable {
     pub fn from_model(model: &HistogramModel, set: &ContactSet) -> Result<Self> {
         let cols = model.n_classes();
         let data = model.linear_likelihood_rows(set).map_err(|e| match e {
-            ModelError::NonFiniteLikelihood { row } => {
-                ExperimentError::NonFiniteLikelihood { row }
-            }
+            ModelError::NonFiniteLikelihood { row } => ExperimentError::NonFiniteLikelihood { row },
             other => other.into(),
         })?;
         // Checked once here, so the Bayes updates of the replay trust the rows.

@@ -56,7 +56,10 @@ impl DenseCounts {
         let width = bins * channels;
         let mut counts = vec![0.0; set.len() * width];
         let per = model.samples() * channels;
-        for (row, contact) in counts.chunks_exact_mut(width).zip(set.values().chunks_exact(per)) {
+        for (row, contact) in counts
+            .chunks_exact_mut(width)
+            .zip(set.values().chunks_exact(per))
+        {
             for sample in contact.chunks_exact(channels) {
                 for (k, &v) in sample.iter().enumerate() {
                     row[k * bins + model.bin_of(k, v)] += 1.0;
@@ -95,9 +98,10 @@ fn benches(c: &mut Criterion) {
     c.bench_function("likelihood_matrix 10k taps x 1k classes", |b| {
         b.iter(|| model.likelihood_matrix(black_box(&test)).unwrap())
     });
-    c.bench_function("linear_likelihood_rows 10k taps x 1k classes (matrix + table)", |b| {
-        b.iter(|| model.linear_likelihood_rows(black_box(&test)).unwrap())
-    });
+    c.bench_function(
+        "linear_likelihood_rows 10k taps x 1k classes (matrix + table)",
+        |b| b.iter(|| model.linear_likelihood_rows(black_box(&test)).unwrap()),
+    );
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
@@ -106,9 +110,10 @@ fn benches(c: &mut Criterion) {
         b.iter(|| one.install(|| model.likelihood_matrix(black_box(&test)).unwrap()))
     });
     let dense = DenseCounts::new(&model, &test);
-    c.bench_function("faer dense GEMM 10k taps x 1k classes (the previous kernel)", |b| {
-        b.iter(|| dense.product(&model, Par::rayon(0)))
-    });
+    c.bench_function(
+        "faer dense GEMM 10k taps x 1k classes (the previous kernel)",
+        |b| b.iter(|| dense.product(&model, Par::rayon(0))),
+    );
     c.bench_function("faer dense GEMM 10k taps x 1k classes, one thread", |b| {
         b.iter(|| dense.product(&model, Par::Seq))
     });
@@ -123,15 +128,18 @@ fn benches(c: &mut Criterion) {
     });
     // The same over 64 different contacts in turn (a replay: the table rows come from L3).
     let mut t = 0;
-    c.bench_function("log_likelihood one contact x 1k classes, contacts in turn", |b| {
-        b.iter(|| {
-            t = (t + 97) % test.len();
-            model
-                .log_likelihood_into(black_box(test.contact(t)), &mut out)
-                .unwrap();
-            black_box(&out);
-        })
-    });
+    c.bench_function(
+        "log_likelihood one contact x 1k classes, contacts in turn",
+        |b| {
+            b.iter(|| {
+                t = (t + 97) % test.len();
+                model
+                    .log_likelihood_into(black_box(test.contact(t)), &mut out)
+                    .unwrap();
+                black_box(&out);
+            })
+        },
+    );
     c.bench_function("train 10k taps x 1k classes", |b| {
         b.iter(|| HistogramModel::train(&space, black_box(&train), &params).unwrap())
     });

@@ -124,6 +124,15 @@ pub(crate) struct SparseBlock {
     pub(crate) rows: Vec<usize>,
     pub(crate) weights: Vec<f64>,
     pub(crate) offsets: Vec<usize>,
+    /// The same entries by table row: row `r`'s contacts (ascending) and weights are
+    /// `by_contact[by_offsets[r]..by_offsets[r + 1]]`, `by_weight[..]`.
+    by_offsets: Vec<usize>,
+    by_contact: Vec<usize>,
+    by_weight: Vec<f64>,
+    /// The table rows that some contact of the block occupies, ascending.
+    touched: Vec<usize>,
+    /// Class-block accumulators, `[contacts, block width]`.
+    acc: Vec<f64>,
 }
 
 impl SparseBlock {
@@ -143,6 +152,34 @@ impl SparseBlock {
         }
     }
 
+    /// Transposes the lists to by-row order (a counting sort over `width` table rows).
+    fn index_by_row(&mut self, width: usize) {
+        self.by_offsets.clear();
+        self.by_offsets.resize(width + 1, 0);
+        for &r in &self.rows {
+            self.by_offsets[r + 1] += 1;
+        }
+        self.touched.clear();
+        for r in 0..width {
+            if self.by_offsets[r + 1] > 0 {
+                self.touched.push(r);
+            }
+            self.by_offsets[r + 1] += self.by_offsets[r];
+        }
+        let total = self.rows.len();
+        self.by_contact.resize(total, 0);
+        self.by_weight.resize(total, 0.0);
+        let mut next = self.by_offsets[..width].to_vec();
+        for t in 0..self.len() {
+            for i in self.offsets[t]..self.offsets[t + 1] {
+                let r = self.rows[i];
+                self.by_contact[next[r]] = t;
+                self.by_weight[next[r]] = self.weights[i];
+                next[r] += 1;
+            }
+        }
+    }
+
     /// Number of contacts in the block.
     pub(crate) fn len(&self) -> usize {
         self.offsets.len() - 1
@@ -150,11 +187,14 @@ impl SparseBlock {
 }
 
 /// The batch kernel: rows `out[t * n..(t + 1) * n]` of every contact `t` of a block,
-/// class block by class block, each block's sums held in registers while the contact's
-/// occupied table rows (a 1,200 x 32 slice of the table, L2-resident) are added in.
+/// class block by class block. Within a class block the touched table rows are walked in
+/// ascending order; each row's segment (8 SIMD vectors, 32 classes with AVX2) is loaded
+/// once into registers and added into the L1-resident sums of every contact that
+/// occupies it. Each contact still adds its rows in ascending order, as the
+/// single-contact kernel does, so the rows are bit-identical to it.
 pub(crate) struct BlockRows<'a> {
     pub(crate) table: &'a [f64],
-    pub(crate) block: &'a SparseBlock,
+    pub(crate) block: &'a mut SparseBlock,
     pub(crate) out: &'a mut [f64],
 }
 
@@ -166,8 +206,11 @@ impl WithSimd for BlockRows<'_> {
         let Self { table, block, out } = self;
         let contacts = block.len();
         let n = out.len() / contacts.max(1);
+        let width = table.len() / n.max(1);
+        block.index_by_row(width);
         let lanes = S::F64_LANES;
         let wide = BLOCK_VECTORS * lanes;
+        block.acc.resize(contacts * wide, 0.0);
         let mut cb = 0;
         while cb + wide <= n {
             class_block::<S, BLOCK_VECTORS>(simd, table, block, n, cb, out);
@@ -181,7 +224,10 @@ impl WithSimd for BlockRows<'_> {
             let span = block.offsets[t]..block.offsets[t + 1];
             for c in cb..n {
                 let mut acc = 0.0;
-                for (&r, &w) in block.rows[span.clone()].iter().zip(&block.weights[span.clone()]) {
+                for (&r, &w) in block.rows[span.clone()]
+                    .iter()
+                    .zip(&block.weights[span.clone()])
+                {
                     acc += w * table[r * n + c];
                 }
                 out[t * n + c] = acc;
@@ -195,26 +241,44 @@ impl WithSimd for BlockRows<'_> {
 fn class_block<S: Simd, const V: usize>(
     simd: S,
     table: &[f64],
-    block: &SparseBlock,
+    block: &mut SparseBlock,
     n: usize,
     cb: usize,
     out: &mut [f64],
 ) {
-    let width = V * S::F64_LANES;
-    for t in 0..block.len() {
-        let span = block.offsets[t]..block.offsets[t + 1];
-        let mut acc = [simd.splat_f64s(0.0); V];
-        for (&r, &w) in block.rows[span.clone()].iter().zip(&block.weights[span]) {
+    let lanes = S::F64_LANES;
+    let width = V * lanes;
+    let contacts = block.len();
+    let SparseBlock {
+        by_offsets,
+        by_contact,
+        by_weight,
+        touched,
+        acc,
+        ..
+    } = block;
+    let acc = &mut acc[..contacts * width];
+    acc.fill(0.0);
+    for &r in touched.iter() {
+        let start = r * n + cb;
+        let (seg, _) = S::as_simd_f64s(&table[start..start + width]);
+        let seg = &seg[..V];
+        let mut regs = [simd.splat_f64s(0.0); V];
+        for j in 0..V {
+            regs[j] = seg[j];
+        }
+        let span = by_offsets[r]..by_offsets[r + 1];
+        for (&t, &w) in by_contact[span.clone()].iter().zip(&by_weight[span]) {
             let wv = simd.splat_f64s(w);
-            let start = r * n + cb;
-            let (seg, _) = S::as_simd_f64s(&table[start..start + width]);
-            for (a, &s) in acc.iter_mut().zip(seg) {
-                *a = simd.add_f64s(*a, simd.mul_f64s(wv, s));
+            let (dst, _) = S::as_mut_simd_f64s(&mut acc[t * width..(t + 1) * width]);
+            let dst = &mut dst[..V];
+            for j in 0..V {
+                dst[j] = simd.add_f64s(dst[j], simd.mul_f64s(wv, regs[j]));
             }
         }
-        let start = t * n + cb;
-        let (dst, _) = S::as_mut_simd_f64s(&mut out[start..start + width]);
-        dst.copy_from_slice(&acc);
+    }
+    for t in 0..contacts {
+        out[t * n + cb..t * n + cb + width].copy_from_slice(&acc[t * width..(t + 1) * width]);
     }
 }
 

@@ -42,15 +42,21 @@ impl HistogramModel {
                 out,
             });
         };
-        for_each_occupied(&self.binning, self.channels, inv, contact.values(), |row, w| {
-            rows[len] = row;
-            weights[len] = w;
-            len += 1;
-            if len == ROW_BATCH {
-                flush(&rows, &weights, out);
-                len = 0;
-            }
-        });
+        for_each_occupied(
+            &self.binning,
+            self.channels,
+            inv,
+            contact.values(),
+            |row, w| {
+                rows[len] = row;
+                weights[len] = w;
+                len += 1;
+                if len == ROW_BATCH {
+                    flush(&rows, &weights, out);
+                    len = 0;
+                }
+            },
+        );
         flush(&rows[..len], &weights[..len], out);
         Ok(())
     }

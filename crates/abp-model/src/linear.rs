@@ -68,10 +68,7 @@ impl WithSimd for LinearRow<'_> {
         for &v in head {
             m = simd.max_f64s(m, v);
         }
-        let max = tail
-            .iter()
-            .copied()
-            .fold(simd.reduce_max_f64s(m), f64::max);
+        let max = tail.iter().copied().fold(simd.reduce_max_f64s(m), f64::max);
         if !max.is_finite() {
             return max;
         }
@@ -133,7 +130,13 @@ mod tests {
         let row = [-3.0, -1.0, -1.0 - 200.0, f64::NEG_INFINITY, -2.0];
         let mut out = [9.0f32; 5];
         assert_eq!(linear_likelihood_row(&row, &mut out, 0).unwrap(), -1.0);
-        let want = [(-2.0f64).exp() as f32, 1.0, 0.0, 0.0, (-1.0f64).exp() as f32];
+        let want = [
+            (-2.0f64).exp() as f32,
+            1.0,
+            0.0,
+            0.0,
+            (-1.0f64).exp() as f32,
+        ];
         assert_eq!(out, want);
         let bad = [f64::NEG_INFINITY; 3];
         assert!(matches!(

@@ -8,8 +8,9 @@ use crate::kernel::{BlockRows, SparseBlock, dispatch};
 use crate::linear::linear_likelihood_row;
 use crate::{HistogramModel, ModelError, Result};
 
-/// Contacts per block: the block's rows (`32 x 1,000` f64 = 256 KB at SOLID size)
-/// stay in L2 for the step that consumes them.
+/// Contacts per block: the block's class-block sums (`32 x 64` f64 = 16 KB with
+/// AVX-512) stay in L1 and its rows (`32 x 1,000` f64 = 256 KB at SOLID size) in L2 for
+/// the step that consumes them (16-128 measured within 10 % of each other).
 const BLOCK_CONTACTS: usize = 32;
 
 /// A row-major `[rows, cols]` matrix of log-likelihoods: row `t` holds
@@ -110,7 +111,11 @@ impl HistogramModel {
             return Ok(data);
         }
         self.batch_rows(set, &mut data, |first, rows, out| {
-            for (i, (row, out)) in rows.chunks_exact(n).zip(out.chunks_exact_mut(n)).enumerate() {
+            for (i, (row, out)) in rows
+                .chunks_exact(n)
+                .zip(out.chunks_exact_mut(n))
+                .enumerate()
+            {
                 linear_likelihood_row(row, out, first + i)?;
             }
             Ok(())
@@ -142,7 +147,7 @@ impl HistogramModel {
             rows.resize(block.len() * n, 0.0);
             dispatch(BlockRows {
                 table: &self.log_table,
-                block,
+                block: &mut *block,
                 out: rows,
             });
             emit(index * BLOCK_CONTACTS, rows, out)

@@ -52,7 +52,10 @@ fn dense(model: &HistogramModel, set: &ContactSet) -> Vec<f64> {
     let width = bins * channels;
     let per = model.samples() * channels;
     let mut counts = vec![0.0; set.len() * width];
-    for (row, contact) in counts.chunks_exact_mut(width).zip(set.values().chunks_exact(per)) {
+    for (row, contact) in counts
+        .chunks_exact_mut(width)
+        .zip(set.values().chunks_exact(per))
+    {
         for sample in contact.chunks_exact(channels) {
             for (k, &v) in sample.iter().enumerate() {
                 row[k * bins + model.bin_of(k, v)] += 1.0;
