@@ -264,9 +264,7 @@ fn class_block<S: Simd, const V: usize>(
         let (seg, _) = S::as_simd_f64s(&table[start..start + width]);
         let seg = &seg[..V];
         let mut regs = [simd.splat_f64s(0.0); V];
-        for j in 0..V {
-            regs[j] = seg[j];
-        }
+        regs.copy_from_slice(seg);
         let span = by_offsets[r]..by_offsets[r + 1];
         for (&t, &w) in by_contact[span.clone()].iter().zip(&by_weight[span]) {
             let wv = simd.splat_f64s(w);

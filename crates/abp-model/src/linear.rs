@@ -20,8 +20,8 @@ const CUT: f64 = -110.0;
 #[inline(always)]
 fn exp_nonpositive(x: f64) -> f64 {
     // fdlibm's split of ln 2: `k * LN2_HI` is exact for |k| < 2^20.
-    const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
     // Adding 1.5 * 2^52 rounds to an integer held in the low mantissa bits.
     const ROUND: f64 = 6_755_399_441_055_744.0;
     let kf = x * std::f64::consts::LOG2_E + ROUND;
