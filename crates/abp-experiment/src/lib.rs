@@ -91,4 +91,3 @@ pub mod explore {
 pub mod dataset_report {
     pub use crate::reports::dataset::*;
 }
-

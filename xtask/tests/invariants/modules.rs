@@ -90,14 +90,7 @@ fn graph() -> BTreeMap<String, BTreeSet<String>> {
 
 /// The public names `lib.rs` gathers from several layers; code of the crate
 /// names the modules themselves.
-const FACADES: [&str; 6] = [
-    "solid",
-    "rl",
-    "hand",
-    "explore",
-    "dataset_report",
-    "config",
-];
+const FACADES: [&str; 6] = ["solid", "rl", "hand", "explore", "dataset_report", "config"];
 
 /// Files that still name a facade of leaf modules only, because another branch
 /// edits them this session: `crate::config::DatasetSource` is
