@@ -92,10 +92,6 @@ fn graph() -> BTreeMap<String, BTreeSet<String>> {
 /// names the modules themselves.
 const FACADES: [&str; 6] = ["solid", "rl", "hand", "explore", "dataset_report", "config"];
 
-/// Files that still name a facade of leaf modules only, because another branch
-/// edits them this session: `crate::config::DatasetSource` is
-/// `crate::source::DatasetSource`, `crate::report::Check` is `crate::check::Check`.
-
 fn named_facades(f: &Path, paths: &BTreeSet<String>) -> Vec<String> {
     let rel = f.strip_prefix(src()).unwrap().to_str().unwrap().to_string();
     paths
