@@ -134,6 +134,10 @@ impl EpisodeScratch {
         self.progress.next
     }
 
+    pub(crate) fn progress(&self) -> Progress {
+        self.progress
+    }
+
     /// Updates the belief with one contact and decides the thresholds it crosses.
     pub(crate) fn absorb(
         &mut self,
@@ -271,6 +275,10 @@ impl ActionScratch {
 
     pub(crate) fn first_undecided(&self) -> usize {
         self.progress.next
+    }
+
+    pub(crate) fn progress(&self) -> Progress {
+        self.progress
     }
 
     /// Updates the belief with the contact of `action`, tells the policy, and

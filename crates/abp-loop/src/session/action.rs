@@ -9,7 +9,7 @@ use abp_policy::ActionPolicy;
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 
-use super::{SessionParams, ThresholdDecision, decisions_for};
+use super::{SessionParams, StepOutcome, ThresholdDecision, step_outcome};
 use crate::episode::{ActionScratch, EpisodeLimits, check_policy_actions};
 use crate::error::check_len;
 use crate::{ActionModel, Evidence, LoopError, Result};
@@ -175,24 +175,14 @@ impl ActionSession {
         let map_identity = belief.map_identity();
         let probs = belief.probs().to_vec();
         let max_identity = probs.iter().copied().fold(0.0, f64::max);
-        let mut decisions = match crossed {
-            Some((range, object)) => {
-                decisions_for(thresholds, range, contacts, object, None, false)
-            }
-            None => Vec::new(),
-        };
-        let capped = contacts >= self.params.max_contacts;
-        if capped && !self.scratch.all_decided(thresholds) {
-            decisions.extend(decisions_for(
-                thresholds,
-                self.scratch.first_undecided()..thresholds.len(),
-                contacts,
-                map_identity,
-                None,
-                true,
-            ));
-        }
-        let done = capped || self.scratch.all_decided(thresholds);
+        let StepOutcome { decisions, done } = step_outcome(
+            &self.params,
+            self.scratch.progress(),
+            crossed,
+            contacts,
+            map_identity,
+            None,
+        );
         self.next_action = if done {
             None
         } else {

@@ -25,7 +25,7 @@ use abp_core::stream_rng;
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 
-use crate::thresholds::check_thresholds;
+use crate::thresholds::{Progress, check_thresholds};
 use crate::{LoopError, Result};
 
 /// Seed-path key of a session's policy stream.
@@ -99,7 +99,50 @@ pub struct ThresholdDecision {
     pub capped: bool,
 }
 
-pub(crate) fn decisions_for(
+/// What one contact of a session decided.
+pub(crate) struct StepOutcome {
+    /// The thresholds decided at this contact.
+    pub(crate) decisions: Vec<ThresholdDecision>,
+    /// Every threshold decided, or the contact cap reached.
+    pub(crate) done: bool,
+}
+
+/// The decisions of one session step: the thresholds `crossed` at this contact
+/// (with the MAP identity they decide) and, at the contact cap, every threshold
+/// still undecided with the MAP decision `map_identity`, marked capped.
+pub(crate) fn step_outcome(
+    params: &SessionParams,
+    progress: Progress,
+    crossed: Option<(std::ops::Range<usize>, usize)>,
+    contacts: u32,
+    map_identity: usize,
+    location: Option<usize>,
+) -> StepOutcome {
+    let thresholds = &params.thresholds;
+    let mut decisions = match crossed {
+        Some((range, identity)) => {
+            decisions_for(thresholds, range, contacts, identity, location, false)
+        }
+        None => Vec::new(),
+    };
+    let capped = contacts >= params.max_contacts;
+    if capped && !progress.all_decided(thresholds) {
+        decisions.extend(decisions_for(
+            thresholds,
+            progress.next..thresholds.len(),
+            contacts,
+            map_identity,
+            location,
+            true,
+        ));
+    }
+    StepOutcome {
+        decisions,
+        done: capped || progress.all_decided(thresholds),
+    }
+}
+
+fn decisions_for(
     thresholds: &[f64],
     range: std::ops::Range<usize>,
     contacts: u32,

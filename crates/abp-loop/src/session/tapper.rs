@@ -10,7 +10,7 @@ use abp_policy::Policy;
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 
-use super::{SessionParams, ThresholdDecision, decisions_for};
+use super::{SessionParams, StepOutcome, ThresholdDecision, step_outcome};
 use crate::episode::EpisodeScratch;
 use crate::error::check_len;
 use crate::{Evidence, LoopError, Result};
@@ -185,29 +185,15 @@ impl TapperSession {
         let map_identity = belief.map_identity();
         belief.location_marginal_into(&mut self.location_marginal)?;
         let contacts = self.scratch.contacts();
-        let mut decisions = match absorbed.crossed {
-            Some((range, identity)) => decisions_for(
-                thresholds,
-                range,
-                contacts,
-                identity,
-                Some(map_location),
-                false,
-            ),
-            None => Vec::new(),
-        };
-        let capped = contacts >= self.params.max_contacts;
-        if capped && !self.scratch.all_decided(thresholds) {
-            decisions.extend(decisions_for(
-                thresholds,
-                self.scratch.first_undecided()..thresholds.len(),
-                contacts,
-                map_identity,
-                Some(map_location),
-                true,
-            ));
-        }
-        self.done = capped || self.scratch.all_decided(thresholds);
+        let StepOutcome { decisions, done } = step_outcome(
+            &self.params,
+            self.scratch.progress(),
+            absorbed.crossed,
+            contacts,
+            map_identity,
+            Some(map_location),
+        );
+        self.done = done;
         let next_move = if self.done {
             None
         } else {
