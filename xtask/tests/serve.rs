@@ -103,6 +103,8 @@ fn exchange<W: Write, R: BufRead>(c: &mut Client<W, R>, tap: &[f64]) {
         (json!({"op": "contact", "session": "nope", "tap": tap_json(tap)}).to_string(), json!("session")),
         (json!({"op": "configure", "session": "t", "policy": "passive", "theta_id": 1.5}).to_string(), json!("theta_id")),
         (json!({"op": "configure", "session": "t", "policy": "passive", "theta_id": 0.5, "speed": 1}).to_string(), json!("speed")),
+        (json!({"op": "configure", "session": "t", "policy": "passive", "theta_id": 0.5, "sigma": 1.0}).to_string(), json!("sigma")),
+        (json!({"op": "configure", "session": "t", "policy": "fixation", "theta_id": 0.5, "stride": 2}).to_string(), json!("stride")),
     ] {
         let reply = c.line(&line);
         assert_eq!(reply["op"], "error", "{line} -> {reply}");

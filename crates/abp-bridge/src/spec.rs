@@ -146,7 +146,55 @@ impl SessionSpec {
         }
     }
 
+    /// Errors naming the first option that was set although the policy does not
+    /// read it (a `sigma` given to `info_gain` would otherwise be ignored silently).
+    fn check_options_read(&self) -> Result<()> {
+        use PolicyKind::{Fixation, FixationNoise, InfoGain, InfoGainActions, Intrinsic, Random};
+        let p = self.policy;
+        let set_but_unread = [
+            (
+                "theta_loc",
+                self.theta_loc != 0.0,
+                matches!(p, Fixation | FixationNoise | InfoGain),
+            ),
+            (
+                "fixation",
+                self.fixation.is_some(),
+                matches!(p, Fixation | FixationNoise),
+            ),
+            ("sigma", self.sigma.is_some(), matches!(p, FixationNoise)),
+            (
+                "initial",
+                !self.initial.is_empty(),
+                matches!(p, Random | Intrinsic | InfoGainActions),
+            ),
+            ("stride", self.stride.is_some(), matches!(p, InfoGain)),
+            (
+                "max_hypotheses",
+                self.info.max_hypotheses != InfoGainParams::default().max_hypotheses,
+                matches!(p, InfoGain | InfoGainActions),
+            ),
+            (
+                "mass_fraction",
+                self.info.mass_fraction != InfoGainParams::default().mass_fraction,
+                matches!(p, InfoGain | InfoGainActions),
+            ),
+            ("min_contacts", self.min_contacts != 1, p.is_action()),
+        ];
+        match set_but_unread.iter().find(|(_, set, read)| *set && !*read) {
+            Some(&(field, _, _)) => Err(BridgeError::field(
+                field,
+                format!(
+                    "policy `{}` does not read `{field}`: leave it out (see docs/bridge.md for which policy reads which option)",
+                    p.name()
+                ),
+            )),
+            None => Ok(()),
+        }
+    }
+
     fn params(&self) -> Result<SessionParams> {
+        self.check_options_read()?;
         let params = SessionParams {
             thresholds: self.theta_id.clone(),
             max_contacts: self.max_contacts,

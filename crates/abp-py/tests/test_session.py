@@ -137,6 +137,10 @@ def test_session_errors(dataset, model):
         abp.Session(model, policy="fixation", theta_id=0.9, fixation=[99.0])
     with pytest.raises(abp.AbpError, match="sigma"):
         abp.Session(model, policy="fixation_noise", theta_id=0.9)
+    with pytest.raises(abp.AbpError, match="does not read `sigma`"):
+        abp.Session(model, policy="passive", theta_id=0.9, sigma=1.0)
+    with pytest.raises(abp.AbpError, match="does not read `fixation`"):
+        abp.Session(model, policy="info_gain", theta_id=0.9, fixation=[0.0])
     with pytest.raises(abp.AbpError, match="policy"):
         abp.Session(model, policy="random", theta_id=0.9)
     with pytest.raises(abp.AbpError, match="initial"):
