@@ -315,14 +315,30 @@ fn channel_stats(values: &[f64], channels: usize) -> Vec<ChannelStats> {
             }
         }
     }
-    for (s, sum) in stats.iter_mut().zip(sums) {
+    for (k, (s, sum)) in stats.iter_mut().zip(sums).enumerate() {
         s.mean = if s.count == 0 {
             f64::NAN
-        } else {
+        } else if sum.is_finite() {
             sum / s.count as f64
+        } else {
+            // The plain sum overflowed (values near f64::MAX): a running mean
+            // stays between the channel's min and max.
+            running_mean(values.chunks_exact(channels).map(|row| row[k]))
         };
     }
     stats
+}
+
+/// The mean of the finite values of `values`, updated one value at a time
+/// (`m += v/n - m/n`: every term is finite, so it never overflows).
+fn running_mean(values: impl Iterator<Item = f64>) -> f64 {
+    let mut mean = 0.0;
+    let mut n = 0.0;
+    for v in values.filter(|v| v.is_finite()) {
+        n += 1.0;
+        mean += v / n - mean / n;
+    }
+    mean
 }
 
 #[cfg(test)]
@@ -341,6 +357,25 @@ mod tests {
             (s[1].min, s[1].max, s[1].mean, s[1].count),
             (10.0, 20.0, 15.0, 2)
         );
+    }
+
+    #[test]
+    fn channel_means_near_the_largest_double_stay_finite() {
+        let big = f64::MAX * 0.9;
+        let v = [big, -big, big, big, big, 1.0];
+        let s = channel_stats(&v, 2);
+        assert!(s[0].mean.is_finite() && s[1].mean.is_finite(), "{s:?}");
+        assert!((s[0].mean - big).abs() <= big * 1e-12, "{}", s[0].mean);
+        assert!((s[1].mean - 1.0 / 3.0).abs() <= 1e-12, "{}", s[1].mean);
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn running_mean_agrees_with_the_plain_mean(v in proptest::collection::vec(-1e6f64..1e6, 1..50)) {
+            let plain = v.iter().sum::<f64>() / v.len() as f64;
+            let running = running_mean(v.iter().copied());
+            proptest::prop_assert!((plain - running).abs() <= 1e-6, "{plain} vs {running}");
+        }
     }
 
     #[test]
