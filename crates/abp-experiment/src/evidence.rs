@@ -126,7 +126,7 @@ pub fn recordings(
         let dir = builtin_dir(datasets_root, &recording_name(name, recipe.seed));
         if !recipe.is_built_in(&dir) {
             tracing::info!(dataset = %name, seed = recipe.seed, dir = %dir.display(), "building a recording from the recipe with another seed");
-            recipe.build_into(&dir, TapDtype::F32)?;
+            recipe.ensure_built(&dir, TapDtype::F32)?;
         }
         out.push((DatasetSource::Dir(dir), Some(recipe.seed)));
     }

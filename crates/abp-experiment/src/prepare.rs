@@ -35,7 +35,7 @@ pub fn resolve_dataset(source: &DatasetSource, datasets_root: &Path) -> Result<P
                 } else {
                     tracing::info!(dataset = %name, dir = %dir.display(), "building dataset from its embedded recipe");
                 }
-                recipe.build_into(&dir, TapDtype::F32)?;
+                recipe.ensure_built(&dir, TapDtype::F32)?;
             }
             Ok(dir)
         }

@@ -37,6 +37,15 @@ pub enum SimError {
         #[source]
         source: std::io::Error,
     },
+    /// The lock that serialises builds of one dataset folder could not be taken.
+    #[error("locking dataset build `{path}`: {source}")]
+    BuildLock {
+        /// The lock file.
+        path: std::path::PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
     /// The recipe record of a built dataset could not be written or replaced.
     #[error("writing recipe record `{path}`: {source}")]
     RecipeWrite {

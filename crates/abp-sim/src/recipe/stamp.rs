@@ -31,12 +31,56 @@ impl Recipe {
         Ok(dataset)
     }
 
+    /// Builds into `dir` unless it already holds a dataset built from exactly this
+    /// recipe; returns whether it built. An exclusive lock on the sibling file
+    /// `.<folder>.lock` serialises concurrent builders (two sweeps started at once
+    /// on a fresh checkout, or parallel tests): the second waits, then finds the
+    /// dataset built and reuses it.
+    pub fn ensure_built(&self, dir: &Path, dtype: TapDtype) -> Result<bool> {
+        if self.is_built_in(dir) {
+            return Ok(false);
+        }
+        let lock_path = lock_file(dir);
+        let lock_err = |source| SimError::BuildLock {
+            path: lock_path.clone(),
+            source,
+        };
+        if let Some(parent) = lock_path.parent() {
+            std::fs::create_dir_all(parent).map_err(lock_err)?;
+        }
+        let lock = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&lock_path)
+            .map_err(lock_err)?;
+        lock.lock().map_err(lock_err)?;
+        let built = if self.is_built_in(dir) {
+            false
+        } else {
+            self.build_into(dir, dtype)?;
+            true
+        };
+        // Dropping the file releases the lock; the lock file stays (removing it
+        // while another builder waits on it would let a third one in beside it).
+        drop(lock);
+        Ok(built)
+    }
+
     /// Whether `dir` holds a dataset built from exactly this recipe (its manifest
     /// and a [`RECIPE_FILE`] equal to this recipe's RON).
     pub fn is_built_in(&self, dir: &Path) -> bool {
         dir.join(MANIFEST_FILE).is_file()
             && std::fs::read_to_string(dir.join(RECIPE_FILE)).is_ok_and(|t| t == self.to_ron())
     }
+}
+
+/// The lock file of builds into `dir`: `.<folder>.lock` beside it.
+fn lock_file(dir: &Path) -> std::path::PathBuf {
+    let name = dir
+        .file_name()
+        .map_or_else(|| "dataset".into(), |n| n.to_string_lossy().into_owned());
+    dir.with_file_name(format!(".{name}.lock"))
 }
 
 #[cfg(test)]
@@ -47,6 +91,23 @@ mod tests {
         let mut r = Recipe::builtin("hand-6").unwrap();
         r.seed = 5;
         r
+    }
+
+    #[test]
+    fn concurrent_builders_of_one_folder_build_it_once() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("build").join("hand");
+        let r = small();
+        let built: Vec<bool> = std::thread::scope(|s| {
+            let handles: Vec<_> = (0..4)
+                .map(|_| s.spawn(|| r.ensure_built(&dir, TapDtype::F32).unwrap()))
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        assert_eq!(built.iter().filter(|&&b| b).count(), 1, "{built:?}");
+        assert!(r.is_built_in(&dir));
+        assert!(Dataset::read(&dir).is_ok());
+        assert!(!r.ensure_built(&dir, TapDtype::F32).unwrap());
     }
 
     #[test]
