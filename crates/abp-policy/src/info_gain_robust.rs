@@ -7,7 +7,7 @@
 //! information gain.
 
 use abp_filter::Belief;
-use rand::{Rng, RngExt};
+use rand::Rng;
 
 use crate::untaken::UntakenRanking;
 use crate::{ActionPolicy, InfoGainActions, InitialExploration, PolicyError, Result};
@@ -106,10 +106,11 @@ impl ActionPolicy for InfoGainRobust {
             return Ok(a);
         }
         let inner = &mut self.inner;
-        let eligible = self
-            .untaken
-            .best(self.candidates, |a| inner.expected_objective(belief, a))?;
-        Ok(eligible[rng.random_range(0..eligible.len())].1)
+        self.untaken.draw_best(
+            self.candidates,
+            |a| inner.expected_objective(belief, a),
+            rng,
+        )
     }
 
     fn observe(&mut self, action: usize, _belief: &Belief) -> Result<()> {

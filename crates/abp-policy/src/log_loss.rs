@@ -4,7 +4,7 @@
 
 use abp_core::{ClassSpace, JointClass};
 use abp_filter::Belief;
-use rand::{Rng, RngExt};
+use rand::Rng;
 
 use crate::untaken::UntakenRanking;
 use crate::{ActionPolicy, ContactPredictor, InitialExploration, PolicyError, Result};
@@ -203,8 +203,7 @@ impl ActionPolicy for LogLossActions {
         }
         let chosen = step - self.initial.actions().len();
         if self.alternate && chosen.is_multiple_of(2) {
-            let all = self.untaken.best(usize::MAX, |_| Ok(0.0))?;
-            return Ok(all[rng.random_range(0..all.len())].1);
+            return self.untaken.draw_best(usize::MAX, |_| Ok(0.0), rng);
         }
         let (probs, predictor, ids, marginal) = (
             belief.probs(),
@@ -212,14 +211,11 @@ impl ActionPolicy for LogLossActions {
             &self.identity_of,
             &mut self.marginal,
         );
-        let best = self.untaken.best(self.candidates, |a| {
-            Ok(expected_log_loss(probs, predictor, ids, marginal, a))
-        })?;
-        Ok(if best.len() == 1 {
-            best[0].1
-        } else {
-            best[rng.random_range(0..best.len())].1
-        })
+        self.untaken.draw_best(
+            self.candidates,
+            |a| Ok(expected_log_loss(probs, predictor, ids, marginal, a)),
+            rng,
+        )
     }
 
     fn observe(&mut self, action: usize, _belief: &Belief) -> Result<()> {

@@ -2,6 +2,8 @@
 //! exploration policies that do not repeat an action inside a trial
 //! ([`crate::InfoGainSpread`], [`crate::InfoGainRobust`], [`crate::LogLossActions`]).
 
+use rand::{Rng, RngExt};
+
 use crate::Result;
 use crate::exploration::check_action;
 
@@ -77,6 +79,23 @@ impl UntakenRanking {
         // A stable order of the chosen set, so a draw from it depends on the scores only.
         best.sort_unstable_by(by_score);
         Ok(best)
+    }
+
+    /// One action drawn uniformly with `rng` among [`Self::best`]`(k, score)`;
+    /// `rng` is not used when only one action is eligible (so `k = 1` is the
+    /// greedy choice with the stream untouched). The first error of `score` is returned.
+    pub(crate) fn draw_best(
+        &mut self,
+        k: usize,
+        score: impl FnMut(usize) -> Result<f64>,
+        rng: &mut dyn Rng,
+    ) -> Result<usize> {
+        let best = self.best(k, score)?;
+        Ok(if best.len() == 1 {
+            best[0].1
+        } else {
+            best[rng.random_range(0..best.len())].1
+        })
     }
 }
 
