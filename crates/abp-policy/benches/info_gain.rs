@@ -134,11 +134,26 @@ fn benches(c: &mut Criterion) {
     .unwrap();
     // k = 26: what the training-split rule gives on palpation-phantom-2.
     let mut robust = abp_policy::InfoGainRobust::new(
-        InfoGainActions::new(&space, predictor, &InfoGainActionParams::default()).unwrap(),
-        initial,
+        InfoGainActions::new(&space, predictor.clone(), &InfoGainActionParams::default()).unwrap(),
+        initial.clone(),
         26,
     )
     .unwrap();
+    // The confirmed explorer after contacts that confirm the model (trust ~1 - 2e-4),
+    // so nearly every timed choice ranks the 63 untaken actions: its costly branch.
+    let mut confirmed = abp_policy::InfoGainConfirmed::new(
+        InfoGainActions::new(&space, predictor, &InfoGainActionParams::default()).unwrap(),
+        initial,
+        1,
+    )
+    .unwrap();
+    let sure = Belief::from_probs(&space, &[0.9, 0.05, 0.05]).unwrap();
+    let surer = Belief::from_probs(&space, &[0.99, 0.005, 0.005]).unwrap();
+    for _ in 0..10 {
+        confirmed.choose(&sure, &mut rng).unwrap();
+        confirmed.observe(0, &surer).unwrap();
+    }
+    assert!(confirmed.trust() > 0.999);
     let mut g = c.benchmark_group("info_gain_palpation_64x3_k5");
     g.bench_function("greedy_choose", |b| {
         b.iter(|| black_box(greedy.choose(black_box(&belief), &mut rng).unwrap()))
@@ -154,6 +169,9 @@ fn benches(c: &mut Criterion) {
             robust.reset();
             black_box(robust.choose(black_box(&belief), &mut rng).unwrap())
         })
+    });
+    g.bench_function("confirmed_choose", |b| {
+        b.iter(|| black_box(confirmed.choose(black_box(&belief), &mut rng).unwrap()))
     });
     g.finish();
 

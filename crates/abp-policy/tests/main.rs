@@ -2,5 +2,6 @@
 
 mod exploration;
 mod info_gain;
+mod info_gain_confirmed;
 mod info_gain_robust;
 mod policies;

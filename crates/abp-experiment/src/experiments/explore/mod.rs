@@ -25,7 +25,11 @@
 //!   split by [`abp_policy::plausibly_best_count`];
 //!   [`abp_policy::InfoGainRobust`]) and `BestFixed` (the action of best
 //!   cross-validated single-contact accuracy on the training split, repeated:
-//!   a non-adaptive baseline).
+//!   a non-adaptive baseline). Candidates (options, see docs/experiments.md):
+//!   the tempered, log-loss and blocked variants, and `InfoGainConfirmed` /
+//!   `InfoGainConfirmedRobust` ([`abp_policy::InfoGainConfirmed`]: the ranking
+//!   followed with the per-trial probability that the contacts confirm the
+//!   model, else random exploration without repeats).
 //!
 //! Nothing here depends on one dataset: the action axis's name and unit come
 //! from the manifest, the cap defaults to the number of actions.
@@ -88,6 +92,13 @@ pub enum ExplorePolicy {
     /// [`Self::InfoGainRobust`] with `k` from the rule on rows held out in
     /// recording order (halves of each class's training contacts).
     InfoGainBlocked,
+    /// Greedy expected entropy among untaken actions with the probability that the
+    /// trial's contacts confirm the model, else a uniform draw among untaken actions
+    /// ([`abp_policy::InfoGainConfirmed`] with one candidate).
+    InfoGainConfirmed,
+    /// [`Self::InfoGainConfirmed`] whose choice under the model is the uniform draw
+    /// among the `k` best untaken actions (`k` as `InfoGainRobust`).
+    InfoGainConfirmedRobust,
 }
 
 /// Which recordings the experiment fits and which it replays.
@@ -119,6 +130,8 @@ impl ExplorePolicy {
             Self::LogLossRobust => "log-loss-robust",
             Self::LogLossMixed => "log-loss-mixed",
             Self::InfoGainBlocked => "info-gain-blocked",
+            Self::InfoGainConfirmed => "info-gain-confirmed",
+            Self::InfoGainConfirmedRobust => "info-gain-confirmed-robust",
         }
     }
 
@@ -141,6 +154,8 @@ impl ExplorePolicy {
                 | Self::LogLossRobust
                 | Self::LogLossMixed
                 | Self::InfoGainBlocked
+                | Self::InfoGainConfirmed
+                | Self::InfoGainConfirmedRobust
         )
     }
 
@@ -168,6 +183,8 @@ impl ExplorePolicy {
             Self::LogLossRobust => 12,
             Self::LogLossMixed => 13,
             Self::InfoGainBlocked => 14,
+            Self::InfoGainConfirmed => 15,
+            Self::InfoGainConfirmedRobust => 16,
         }
     }
 }

@@ -4,9 +4,9 @@ use abp_core::{SeedStream, stream_rng};
 use abp_filter::Belief;
 use abp_loop::{ActionDecision, ActionScratch, EpisodeLimits, run_action_episode};
 use abp_policy::{
-    ActionPolicy, ExplorationParams, InfoGainActionParams, InfoGainActions, InfoGainParams,
-    InfoGainRobust, InfoGainSpread, IntrinsicMotivation, IntrinsicParams, IntrinsicProgress,
-    LogLossActions, Objective, RandomExploration,
+    ActionPolicy, ExplorationParams, InfoGainActionParams, InfoGainActions, InfoGainConfirmed,
+    InfoGainParams, InfoGainRobust, InfoGainSpread, IntrinsicMotivation, IntrinsicParams,
+    IntrinsicProgress, LogLossActions, Objective, RandomExploration,
 };
 use rand::{Rng, RngExt};
 
@@ -113,6 +113,14 @@ pub(super) fn build(s: &Setup, p: ExplorePolicy, theta: f64) -> Result<Box<dyn A
             gain(Vec::new())?,
             init()?,
             s.blocked_candidates,
+        )?),
+        ExplorePolicy::InfoGainConfirmed => {
+            Box::new(InfoGainConfirmed::new(gain(Vec::new())?, init()?, 1)?)
+        }
+        ExplorePolicy::InfoGainConfirmedRobust => Box::new(InfoGainConfirmed::new(
+            gain(Vec::new())?,
+            init()?,
+            s.candidates,
         )?),
         ExplorePolicy::BestFixed => Box::new(Fixed {
             initial: init()?,

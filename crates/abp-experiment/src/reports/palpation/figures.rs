@@ -26,6 +26,8 @@ fn colour(p: ExplorePolicy) -> RGBColor {
         ExplorePolicy::LogLossRobust => RGBColor(0, 128, 128),
         ExplorePolicy::LogLossMixed => RGBColor(128, 0, 0),
         ExplorePolicy::InfoGainBlocked => RGBColor(255, 187, 120),
+        ExplorePolicy::InfoGainConfirmed => RGBColor(0, 0, 205),
+        ExplorePolicy::InfoGainConfirmedRobust => RGBColor(34, 139, 34),
     }
 }
 

@@ -7,7 +7,7 @@ mod figures;
 use std::fmt::Write as _;
 
 use crate::Result;
-use crate::experiments::explore::{ExploreConfig, ExploreRun, ExploreSplit};
+use crate::experiments::explore::{ExploreConfig, ExplorePolicy, ExploreRun, ExploreSplit};
 use crate::output::{OutputDir, write_atomic};
 use crate::reports::html::Report;
 use figures::{draw, results_csv};
@@ -90,6 +90,21 @@ pub(crate) fn write_palpation(
         s.blocked_candidates,
         temperature_summary(&s.temperatures)
     ));
+    if config.policies.iter().any(|p| {
+        matches!(
+            p,
+            ExplorePolicy::InfoGainConfirmed | ExplorePolicy::InfoGainConfirmedRobust
+        )
+    }) {
+        report.paragraph(
+            "info-gain-confirmed and info-gain-confirmed-robust follow the information-gain ranking \
+             (greedy among untaken actions, or the draw among the k best) with the probability that \
+             the model is right about the trial, else draw uniformly among the untaken actions: a \
+             Bayesian comparison, per trial and starting at 1/2, of 'the model is right' against \
+             'the contacts carry no class information', updated by each contact's predictive \
+             likelihood under both.",
+        );
+    }
     report.heading("Summary");
     let header: Vec<String> = ["policy", "theta", "mean contacts", "error", "capped"]
         .map(String::from)
