@@ -23,13 +23,24 @@ impl Dataset {
         let manifest_file = dir.join(MANIFEST_FILE);
         let manifest = Manifest::read(&manifest_file)?;
         let space = manifest.check(&manifest_file)?;
-        let train = read_split(dir, Split::Train, &manifest, &space)?;
+        // The two splits are read at the same time (each one file pair, converted to
+        // `f64`); errors are reported as if read one after the other: the training
+        // split's first.
+        let (train, test) = std::thread::scope(|scope| {
+            let test = scope.spawn(|| read_split(dir, Split::Test, &manifest, &space));
+            let train = read_split(dir, Split::Train, &manifest, &space);
+            let test = test
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            (train, test)
+        });
+        let train = train?;
         check_no_empty(
             &Split::Train.labels_file(dir),
             &space,
             &counts_per_class(&space, train.classes()),
         )?;
-        let test = read_split(dir, Split::Test, &manifest, &space)?;
+        let test = test?;
         Ok(Dataset {
             manifest,
             space,

@@ -255,25 +255,37 @@ pub fn run_steering_observed(
             },
         )
         .collect();
+    // The first error in trial order, whatever the thread schedule.
+    let outcomes = outcomes
+        .into_iter()
+        .collect::<Result<Vec<TrialOutcome>>>()?;
+    // Thresholds are independent: each one's statistics are summed in trial order
+    // (so bit-identical for any thread count), thresholds in parallel.
     let n_axes = space.location().n_axes();
-    let mut overall = vec![OutcomeStats::new(n_axes); n_thr];
-    let mut per_location = vec![vec![OutcomeStats::new(n_axes); space.n_loc()]; n_thr];
-    let mut trajectories = Vec::new();
-    for outcome in outcomes {
-        let o = outcome?;
-        for (j, d) in o.decisions.iter().enumerate() {
-            overall[j].push(space, o.identity, d);
-            per_location[j][o.start_location].push(space, o.identity, d);
-        }
-        if let Some(steps) = o.trajectory {
-            trajectories.push(Trajectory {
+    let (overall, per_location): (Vec<OutcomeStats>, Vec<Vec<OutcomeStats>>) = (0..n_thr)
+        .into_par_iter()
+        .map(|j| {
+            let mut all = OutcomeStats::new(n_axes);
+            let mut per = vec![OutcomeStats::new(n_axes); space.n_loc()];
+            for o in &outcomes {
+                let d = &o.decisions[j];
+                all.push(space, o.identity, d);
+                per[o.start_location].push(space, o.identity, d);
+            }
+            (all, per)
+        })
+        .unzip();
+    let trajectories = outcomes
+        .into_iter()
+        .filter_map(|o| {
+            o.trajectory.map(|steps| Trajectory {
                 identity: o.identity,
                 true_location: steps.iter().map(|s| s.true_location).collect(),
                 map_location: steps.iter().map(|s| s.map_location).collect(),
                 max_identity: steps.iter().map(|s| s.max_identity).collect(),
-            });
-        }
-    }
+            })
+        })
+        .collect();
     Ok(SteeringResult {
         steering: *steering,
         theta_id: params.theta_id.clone(),

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
+use abp_core::ContactSet;
 use abp_data::{Dataset, Split, TapDtype};
 use abp_model::{HistogramModel, HistogramParams};
 use abp_sim::{Recipe, ReplayIndex};
@@ -47,8 +48,8 @@ pub fn resolve_dataset(source: &DatasetSource, datasets_root: &Path) -> Result<P
 pub struct Prepared {
     /// Dataset folder.
     pub dir: PathBuf,
-    /// The dataset.
-    pub dataset: Dataset,
+    /// The training split (the test split is the replayed one: `setup.index.set()`).
+    pub train: ContactSet,
     /// Content checksum of the dataset folder.
     pub checksum: String,
     /// Model trained on the training split.
@@ -72,8 +73,18 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
         lap = Instant::now();
     };
     let params = model.check()?;
-    let dataset = Dataset::read(dir)?;
-    mark("read dataset");
+    // The checksum reads the files a second time, on a thread of its own, while the
+    // splits are read and converted (errors in the order of a sequential run).
+    let (dataset, checksum) = std::thread::scope(|scope| {
+        let checksum = scope.spawn(|| abp_data::checksum(dir));
+        let dataset = Dataset::read(dir);
+        let checksum = checksum
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (dataset, checksum)
+    });
+    let dataset = dataset?;
+    mark("read dataset + checksum");
     let missing = dataset.missing_classes(Split::Test);
     if let Some(first) = missing.first() {
         return Err(ExperimentError::MissingClasses {
@@ -83,26 +94,26 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
             example: dataset.describe_class(*first),
         });
     }
-    let checksum = abp_data::checksum(dir)?;
-    mark("dataset checksum");
+    let checksum = checksum?;
     let model = HistogramModel::train(&dataset.space, &dataset.train, &params)?;
     mark("train model");
     // The likelihood matrix and its exponentiated table in one fused pass.
     let table = LikelihoodTable::from_model(&model, &dataset.test)?;
     mark("likelihood matrix + table (fused)");
+    // The test split moves into the replay index (no copy).
+    let Dataset {
+        space, train, test, ..
+    } = dataset;
     let setup = ReplaySetup {
-        space: dataset.space.clone(),
-        index: Arc::new(ReplayIndex::new(
-            dataset.space.clone(),
-            Arc::new(dataset.test.clone()),
-        )?),
+        space: space.clone(),
+        index: Arc::new(ReplayIndex::new(space, Arc::new(test))?),
         table: Arc::new(table),
         predictor: None,
     };
     mark("replay index");
     Ok(Prepared {
         dir: dir.to_path_buf(),
-        dataset,
+        train,
         checksum,
         model,
         setup,

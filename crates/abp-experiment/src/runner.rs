@@ -262,6 +262,9 @@ fn create_folders(out: &OutputDir, parts: &[PartSpec]) -> Result<()> {
     Ok(())
 }
 
+/// A written part: (index, part, seconds), from the thread that wrote it.
+type SavedPart<S> = Result<(usize, <S as Sweep>::Part, f64)>;
+
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }
@@ -276,6 +279,7 @@ pub fn run_sweep<S: Publish>(
     observer: &dyn SweepObserver,
     mut phases: Vec<(&'static str, f64)>,
 ) -> Result<RunOutput<S>> {
+    let begun = Instant::now();
     options.check()?;
     if manifest.shard() != options.shard {
         return Err(ExperimentError::Internal {
@@ -294,6 +298,10 @@ pub fn run_sweep<S: Publish>(
     write_ron(&out.manifest(), &manifest)?;
     let path = |i: usize| out.root().join(&specs[i].file);
 
+    phases.push((
+        "thread pool, output folder, manifest",
+        begun.elapsed().as_secs_f64(),
+    ));
     let lap = Instant::now();
     let owned: Vec<usize> = (0..specs.len())
         .filter(|&i| specs[i].shared || options.shard.is_none_or(|s| s.owns(i)))
@@ -332,6 +340,8 @@ pub fn run_sweep<S: Publish>(
     let start = Instant::now();
     let manifest = Mutex::new(manifest);
     let saving = Mutex::new(0.0);
+    // Seconds the run waited for part files to be written (not overlapped with a part).
+    let mut waited = 0.0;
     let mut groups: Vec<(&'static str, f64)> = Vec::new();
     let stages: BTreeSet<usize> = pending.iter().map(|&i| specs[i].stage).collect();
     for stage in stages {
@@ -341,15 +351,21 @@ pub fn run_sweep<S: Publish>(
             .filter(|&i| specs[i].stage == stage)
             .collect();
         let stage_start = Instant::now();
-        let run_one = |i: usize| -> Result<(usize, S::Part, f64)> {
+        // Runs part `i` (its Monte Carlo); returns it and when it started.
+        let run = |i: usize| -> Result<(S::Part, Instant)> {
             let spec = &specs[i];
             if !spec.quiet {
                 observer.started(i, &spec.label);
             }
             let t0 = Instant::now();
-            let part = sweep.run_part(i, &done, observer)?;
+            Ok((sweep.run_part(i, &done, observer)?, t0))
+        };
+        // Writes part `i` and records it in the manifest; returns the part's seconds
+        // (run and save).
+        let save = |i: usize, part: &S::Part, t0: Instant| -> Result<f64> {
+            let spec = &specs[i];
             let save = Instant::now();
-            write_part(&path(i), &identity, &part)?;
+            write_part(&path(i), &identity, part)?;
             let secs = t0.elapsed().as_secs_f64();
             {
                 let mut m = lock(&manifest);
@@ -360,14 +376,49 @@ pub fn run_sweep<S: Publish>(
             if !spec.quiet {
                 observer.finished(i, &spec.label, secs);
             }
-            Ok((i, part, secs))
+            Ok(secs)
         };
         let finished: Vec<(usize, S::Part, f64)> = if sweep.parallel_parts() {
-            pool.install(|| here.par_iter().map(|&i| run_one(i)).collect::<Result<_>>())?
+            let run_one = |i: usize| -> Result<(usize, S::Part, f64)> {
+                let (part, t0) = run(i)?;
+                let secs = save(i, &part, t0)?;
+                Ok((i, part, secs))
+            };
+            let before = *lock(&saving);
+            let finished =
+                pool.install(|| here.par_iter().map(|&i| run_one(i)).collect::<Result<_>>())?;
+            waited += *lock(&saving) - before;
+            finished
         } else {
-            here.iter()
-                .map(|&i| pool.install(|| run_one(i)))
-                .collect::<Result<_>>()?
+            // A pipeline: part `i` is written (serialised, written, synced) on a
+            // thread of its own while part `i + 1` runs on the pool; one save at a
+            // time, in part order, so the manifest records the parts in order.
+            std::thread::scope(|scope| -> Result<Vec<(usize, S::Part, f64)>> {
+                let (run, save) = (&run, &save);
+                let mut finished = Vec::with_capacity(here.len());
+                let mut writing: Option<std::thread::ScopedJoinHandle<'_, SavedPart<S>>> = None;
+                let mut wait = |h: std::thread::ScopedJoinHandle<'_, SavedPart<S>>| {
+                    let lap = Instant::now();
+                    let joined = h.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+                    waited += lap.elapsed().as_secs_f64();
+                    joined
+                };
+                for &i in &here {
+                    let ran = pool.install(|| run(i));
+                    if let Some(h) = writing.take() {
+                        finished.push(wait(h)?);
+                    }
+                    let (part, t0) = ran?;
+                    writing = Some(scope.spawn(move || {
+                        let secs = save(i, &part, t0)?;
+                        Ok((i, part, secs))
+                    }));
+                }
+                if let Some(h) = writing.take() {
+                    finished.push(wait(h)?);
+                }
+                Ok(finished)
+            })?
         };
         let stage_s = stage_start.elapsed().as_secs_f64();
         for (i, part, secs) in finished {
@@ -382,6 +433,9 @@ pub fn run_sweep<S: Publish>(
         }
     }
     let run_s = start.elapsed().as_secs_f64();
+    let lap = Instant::now();
+    // The replay state (likelihood table, replayed split) is not needed to publish.
+    drop(sweep);
     let mut manifest = manifest
         .into_inner()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
@@ -390,11 +444,12 @@ pub fn run_sweep<S: Publish>(
         groups,
     });
     write_ron(&out.manifest(), &manifest)?;
-    let saving = saving
-        .into_inner()
-        .unwrap_or_else(std::sync::PoisonError::into_inner);
-    phases.push(("Monte Carlo (without saving)", run_s - saving));
-    phases.push(("save configuration results (RON)", saving));
+    phases.push(("Monte Carlo (without saving)", run_s - waited));
+    phases.push(("save configuration results (RON, not overlapped)", waited));
+    phases.push((
+        "free the Monte Carlo state, final manifest",
+        lap.elapsed().as_secs_f64(),
+    ));
     let finished = if options.shard.is_some() {
         None
     } else {

@@ -140,8 +140,7 @@ fn information_gain_runs_deterministically_and_needs_a_predictor() {
     let p = params(vec![0.5, 0.9]);
     let err = run_steering(&prepared.setup, &Steering::InfoGain, &p).unwrap_err();
     assert!(err.to_string().contains("predictor"), "{err}");
-    let predictor =
-        abp_loop::tapper_predictor(&prepared.model, &prepared.dataset.train, 2).unwrap();
+    let predictor = abp_loop::tapper_predictor(&prepared.model, &prepared.train, 2).unwrap();
     let setup = prepared.setup.clone().with_predictor(predictor);
     let one = in_pool(1, || run_steering(&setup, &Steering::InfoGain, &p).unwrap());
     let two = in_pool(2, || run_steering(&setup, &Steering::InfoGain, &p).unwrap());

@@ -192,13 +192,14 @@ pub(crate) fn prepare_solid(
     let mut phases = vec![("resolve dataset", lap.elapsed().as_secs_f64())];
     let mut prepared = prepare_replay(&dir, &config.model)?;
     phases.extend(prepared.phases.iter().copied());
+    let lap = Instant::now();
     let resolved = config.resolve(&prepared.setup.space)?;
     if resolved.steering.contains(&Steering::InfoGain) {
         // Held-out rows (two folds of the training split), or in-sample rows when a
         // class has a single training contact; two rows per joint class.
         let predictor = abp_loop::tapper_predictor(
             &prepared.model,
-            &prepared.dataset.train,
+            &prepared.train,
             abp_loop::TAPPER_PREDICTOR_ROWS,
         )?;
         prepared.setup = prepared.setup.clone().with_predictor(predictor);
@@ -229,5 +230,9 @@ pub(crate) fn prepare_solid(
         },
         steering: resolved.steering,
     };
+    phases.push((
+        "resolve configuration (+ predictor)",
+        lap.elapsed().as_secs_f64(),
+    ));
     Ok((sweep, manifest, phases))
 }
