@@ -41,11 +41,11 @@ fn timed_sweep(
 
 fn print_phases(outcome: &SolidOutcome, wall: f64) {
     for (what, secs) in &outcome.phases {
-        println!("  {what:<34} {secs:>7.3} s");
+        println!("  {what:<50} {secs:>7.3} s");
     }
     let listed: f64 = outcome.phases.iter().map(|p| p.1).sum();
-    println!("  {:<34} {:>7.3} s", "(other)", (wall - listed).max(0.0));
-    println!("  {:<34} {wall:>7.3} s", "whole run");
+    println!("  {:<50} {:>7.3} s", "(other)", (wall - listed).max(0.0));
+    println!("  {:<50} {wall:>7.3} s", "whole run");
 }
 
 pub(crate) fn run(args: BenchArgs) -> anyhow::Result<()> {
@@ -147,10 +147,10 @@ fn compare_numpy(args: &BenchArgs) -> anyhow::Result<()> {
         "monte_carlo_s",
         "total_s",
     ] {
-        println!("  {name:<34} {:>7.3} s", field(name)?);
+        println!("  {name:<50} {:>7.3} s", field(name)?);
     }
     println!(
-        "  {:<34} {numpy_wall:>7.3} s",
+        "  {:<50} {numpy_wall:>7.3} s",
         "whole process (with interpreter)"
     );
     let abp_mc = outcome.monte_carlo_s;

@@ -167,7 +167,7 @@ pub struct Finished<R> {
 }
 
 /// A sweep: its parts, how to run one, how to finalise from all of them.
-pub trait Sweep: Sync {
+pub trait Sweep: Send + Sync {
     /// The kind written to the manifest (`solid`, `rl`, `hand`).
     const KIND: &'static str;
     /// Its manifest.
@@ -434,8 +434,6 @@ pub fn run_sweep<S: Publish>(
     }
     let run_s = start.elapsed().as_secs_f64();
     let lap = Instant::now();
-    // The replay state (likelihood table, replayed split) is not needed to publish.
-    drop(sweep);
     let mut manifest = manifest
         .into_inner()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
@@ -446,13 +444,14 @@ pub fn run_sweep<S: Publish>(
     write_ron(&out.manifest(), &manifest)?;
     phases.push(("Monte Carlo (without saving)", run_s - waited));
     phases.push(("save configuration results (RON, not overlapped)", waited));
-    phases.push((
-        "free the Monte Carlo state, final manifest",
-        lap.elapsed().as_secs_f64(),
-    ));
-    let finished = if options.shard.is_some() {
-        None
-    } else {
+    phases.push(("final manifest", lap.elapsed().as_secs_f64()));
+    // The sweep's state (for SOLID: the likelihood table and the replayed split,
+    // ~90 MB) is not needed to publish: it is freed on another thread meanwhile.
+    let finished = std::thread::scope(|scope| -> Result<_> {
+        scope.spawn(move || drop(sweep));
+        if options.shard.is_some() {
+            return Ok(None);
+        }
         let parts = done
             .into_iter()
             .enumerate()
@@ -462,8 +461,8 @@ pub fn run_sweep<S: Publish>(
                 })
             })
             .collect::<Result<Vec<_>>>()?;
-        Some(S::finalise(&out, &manifest, parts, &mut phases)?)
-    };
+        Ok(Some(S::finalise(&out, &manifest, parts, &mut phases)?))
+    })?;
     drop(claim);
     Ok(RunOutput {
         manifest,
