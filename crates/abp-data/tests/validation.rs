@@ -117,6 +117,31 @@ fn truncated_taps() {
 }
 
 #[test]
+fn with_both_splits_broken_the_training_split_is_reported_first() {
+    // The splits are read at the same time; the errors come as from a sequential read.
+    let (_g, dir) = written(1);
+    for split in [Split::Train, Split::Test] {
+        let file = split.taps_file(&dir);
+        let bytes = fs::read(&file).unwrap();
+        fs::write(&file, &bytes[..bytes.len() - 3]).unwrap();
+    }
+    let err = read_err(&dir);
+    assert!(matches!(err, DataError::Truncated { .. }), "{err}");
+    names(&err, &Split::Train.taps_file(&dir));
+    // A training class without taps comes before a broken test split too.
+    let (_g, dir) = written(2);
+    let labels = Split::Train.labels_file(&dir);
+    write_npy_f64(&Split::Train.taps_file(&dir), &[2, 2, 3], &[0.0; 12]).unwrap();
+    write_npy_i64(&labels, &[2, 3], &[1, 1, 1, 0, 0, 0]).unwrap();
+    let test = Split::Test.taps_file(&dir);
+    let bytes = fs::read(&test).unwrap();
+    fs::write(&test, &bytes[..bytes.len() - 3]).unwrap();
+    let err = Dataset::read(&dir).expect_err("dataset should be rejected");
+    assert!(matches!(err, DataError::EmptyClass { .. }), "{err}");
+    names(&err, &labels);
+}
+
+#[test]
 fn wrong_dtypes() {
     let (_g, dir) = written(1);
     let taps = Split::Train.taps_file(&dir);
