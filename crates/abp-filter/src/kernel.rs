@@ -1,13 +1,26 @@
 //! Allocation-free numeric kernels over belief-sized slices, written in
 //! fixed-width chunks with one accumulator per lane so LLVM can vectorise them.
+//!
+//! Each kernel is an `#[inline(always)]` body (`*_body`) run through
+//! [`dispatch`], so it is compiled for AVX-512 and AVX2 as well and chosen at
+//! run time; the bodies are also the scalar references of the tests.
 
 use crate::exp::exp_nonpos;
+use crate::simd::dispatch;
 
 /// Lanes per chunk (independent accumulators).
 const LANES: usize = 8;
 
 /// Sum of `xs` (lane-wise partial sums, then a fixed-order reduction).
 pub(crate) fn sum(xs: &[f64]) -> f64 {
+    dispatch(
+        #[inline(always)]
+        || sum_body(xs),
+    )
+}
+
+#[inline(always)]
+pub(crate) fn sum_body(xs: &[f64]) -> f64 {
     let (chunks, tail) = xs.as_chunks::<LANES>();
     let mut acc = [0.0; LANES];
     for c in chunks {
@@ -20,6 +33,14 @@ pub(crate) fn sum(xs: &[f64]) -> f64 {
 
 /// Multiplies every entry of `xs` by `factor`.
 pub(crate) fn scale(xs: &mut [f64], factor: f64) {
+    dispatch(
+        #[inline(always)]
+        || scale_body(xs, factor),
+    )
+}
+
+#[inline(always)]
+pub(crate) fn scale_body(xs: &mut [f64], factor: f64) {
     for x in xs {
         *x *= factor;
     }
@@ -27,6 +48,7 @@ pub(crate) fn scale(xs: &mut [f64], factor: f64) {
 
 /// Index and value of the largest entry; ties go to the lowest index.
 /// `(0, -inf)` for an empty slice; NaN entries are never chosen.
+#[inline(always)]
 pub(crate) fn argmax(xs: &[f64]) -> (usize, f64) {
     let mut best = (0, f64::NEG_INFINITY);
     for (i, &x) in xs.iter().enumerate() {
@@ -42,19 +64,25 @@ pub(crate) fn argmax(xs: &[f64]) -> (usize, f64) {
 /// One pass: the products are summed as they are written, lane by lane in the
 /// order of [`sum`], so the total is bit-identical to `sum(out)` afterwards.
 pub(crate) fn weigh_linear(prior: &[f64], lik: &[f64], out: &mut [f64]) -> f64 {
-    weigh_sum(prior, lik, out, |l| l)
+    dispatch(
+        #[inline(always)]
+        || weigh_sum(prior, lik, out, |l| l),
+    )
 }
 
 /// `out[n] = prior[n] * lik[n]` with a single-precision row; returns the sum of
 /// `out` (one pass, bit-identical to `sum(out)` afterwards).
 pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f64 {
-    weigh_sum(prior, lik, out, f64::from)
+    dispatch(
+        #[inline(always)]
+        || weigh_sum(prior, lik, out, f64::from),
+    )
 }
 
 /// The fused multiply-and-sum pass of [`weigh_linear`] and [`weigh_linear_f32`]:
 /// the product of [P000 Eq. 3] and its normaliser [P000 Eq. 4].
 #[inline(always)]
-fn weigh_sum<T: Copy>(prior: &[f64], lik: &[T], out: &mut [f64], wide: impl Fn(T) -> f64) -> f64 {
+pub(crate) fn weigh_sum<T: Copy>(prior: &[f64], lik: &[T], out: &mut [f64], wide: impl Fn(T) -> f64) -> f64 {
     let n = out.len().min(prior.len()).min(lik.len());
     let (prior, lik, out) = (&prior[..n], &lik[..n], &mut out[..n]);
     let (pc, pt) = prior.as_chunks::<LANES>();
@@ -107,6 +135,14 @@ impl Marginals {
 /// order, from 0), so the values are bit-identical to scaling first and
 /// marginalising afterwards. Small `N_id` (1-8) use a register accumulator.
 pub(crate) fn scale_with_marginals(xs: &mut [f64], factor: f64, m: &mut Marginals) {
+    dispatch(
+        #[inline(always)]
+        || scale_with_marginals_body(xs, factor, m),
+    )
+}
+
+#[inline(always)]
+pub(crate) fn scale_with_marginals_body(xs: &mut [f64], factor: f64, m: &mut Marginals) {
     match m.identity.len() {
         1 => scale_marg_n::<1>(xs, factor, m),
         2 => scale_marg_n::<2>(xs, factor, m),
@@ -121,6 +157,7 @@ pub(crate) fn scale_with_marginals(xs: &mut [f64], factor: f64, m: &mut Marginal
     m.map_identity = argmax(&m.identity).0;
 }
 
+#[inline(always)]
 fn scale_marg_n<const N: usize>(xs: &mut [f64], factor: f64, m: &mut Marginals) {
     let mut id = [0.0; N];
     let mut best = (0, f64::NEG_INFINITY);
@@ -141,6 +178,7 @@ fn scale_marg_n<const N: usize>(xs: &mut [f64], factor: f64, m: &mut Marginals) 
     m.map_location = best.0;
 }
 
+#[inline(always)]
 fn scale_marg_any(xs: &mut [f64], factor: f64, m: &mut Marginals) {
     let n_id = m.identity.len();
     m.identity.fill(0.0);
@@ -164,9 +202,80 @@ fn scale_marg_any(xs: &mut [f64], factor: f64, m: &mut Marginals) {
     m.map_location = best.0;
 }
 
+/// `out[i] = sum_l xs[l * N_id + i]` with `N_id = out.len()`: the identity
+/// marginal [P000 Eq. 6] of a location-major belief, each entry summed over `l`
+/// ascending from 0 (the order of [`scale_with_marginals`]). Small `N_id` (1-8)
+/// use a register accumulator.
+pub(crate) fn identity_sums(xs: &[f64], out: &mut [f64]) {
+    dispatch(
+        #[inline(always)]
+        || match out.len() {
+            1 => identity_sums_n::<1>(xs, out),
+            2 => identity_sums_n::<2>(xs, out),
+            3 => identity_sums_n::<3>(xs, out),
+            4 => identity_sums_n::<4>(xs, out),
+            5 => identity_sums_n::<5>(xs, out),
+            6 => identity_sums_n::<6>(xs, out),
+            7 => identity_sums_n::<7>(xs, out),
+            8 => identity_sums_n::<8>(xs, out),
+            n => {
+                out.fill(0.0);
+                for row in xs.chunks_exact(n) {
+                    for (o, &p) in out.iter_mut().zip(row) {
+                        *o += p;
+                    }
+                }
+            }
+        },
+    )
+}
+
+#[inline(always)]
+fn identity_sums_n<const N: usize>(xs: &[f64], out: &mut [f64]) {
+    let mut id = [0.0; N];
+    for row in xs.as_chunks::<N>().0 {
+        for i in 0..N {
+            id[i] += row[i];
+        }
+    }
+    out.copy_from_slice(&id);
+}
+
+/// `out[l] = sum_i xs[l * N_id + i]` with `N_id = xs.len() / out.len()`, each
+/// summed over `i` ascending from 0: the location marginal [P000 Eq. 5].
+/// Returns its argmax (ties to the lowest index) and maximum.
+pub(crate) fn location_sums(xs: &[f64], out: &mut [f64]) -> (usize, f64) {
+    dispatch(
+        #[inline(always)]
+        || {
+            let n_id = xs.len() / out.len().max(1);
+            let mut best = (0, f64::NEG_INFINITY);
+            for (l, (o, row)) in out.iter_mut().zip(xs.chunks_exact(n_id)).enumerate() {
+                let mut s = 0.0;
+                for &p in row {
+                    s += p;
+                }
+                *o = s;
+                if s > best.1 {
+                    best = (l, s);
+                }
+            }
+            best
+        },
+    )
+}
+
 /// Smallest and largest entries of `xs` (`+inf`, `-inf` if empty) and a probe
 /// that is NaN iff some entry is NaN or infinite.
 pub(crate) fn range_and_probe(xs: &[f64]) -> (f64, f64, f64) {
+    dispatch(
+        #[inline(always)]
+        || range_and_probe_body(xs),
+    )
+}
+
+#[inline(always)]
+pub(crate) fn range_and_probe_body(xs: &[f64]) -> (f64, f64, f64) {
     let (chunks, tail) = xs.as_chunks::<LANES>();
     let mut low = [f64::INFINITY; LANES];
     let mut high = [f64::NEG_INFINITY; LANES];
@@ -198,14 +307,23 @@ pub(crate) fn range_and_probe(xs: &[f64]) -> (f64, f64, f64) {
 /// `shift` must be at least every `log_lik[n]` (the row maximum), so the exp
 /// arguments are non-positive ([`exp_nonpos`]). All slices have one length.
 pub(crate) fn weigh_log(prior: &[f64], log_lik: &[f64], shift: f64, out: &mut [f64]) -> f64 {
+    dispatch(
+        #[inline(always)]
+        || weigh_log_body(prior, log_lik, shift, out),
+    )
+}
+
+#[inline(always)]
+pub(crate) fn weigh_log_body(prior: &[f64], log_lik: &[f64], shift: f64, out: &mut [f64]) -> f64 {
     // A plain element-wise loop (no reduction) so the loop vectoriser takes it.
     for ((o, &p), &l) in out.iter_mut().zip(prior).zip(log_lik) {
         *o = p * exp_nonpos(l - shift);
     }
-    sum(out)
+    sum_body(out)
 }
 
 /// Pairwise reduction of lane sums in a fixed order.
+#[inline(always)]
 fn reduce(acc: [f64; LANES]) -> f64 {
     ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
 }

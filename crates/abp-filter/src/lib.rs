@@ -6,8 +6,11 @@ mod decision;
 mod error;
 mod exp;
 mod kernel;
+#[cfg(test)]
+mod kernel_props;
 mod marginal;
 mod shift;
+mod simd;
 mod update;
 
 pub use belief::Belief;

@@ -4,7 +4,7 @@
 //! the update's normalisation pass (bit-identical to the loops below), so the
 //! accessors copy them; after a shift or reset they are computed from the belief.
 
-use crate::{Belief, Result};
+use crate::{Belief, Result, kernel};
 
 impl Belief {
     /// Location marginal `P(x_l | z_{1:t}) = sum_i P(x_l, w_i | z_{1:t})`
@@ -21,9 +21,7 @@ impl Belief {
             out.copy_from_slice(&self.probs);
             return Ok(());
         }
-        for (o, row) in out.iter_mut().zip(self.probs.chunks_exact(self.n_id)) {
-            *o = row.iter().sum();
-        }
+        kernel::location_sums(&self.probs, out);
         Ok(())
     }
 
@@ -37,12 +35,7 @@ impl Belief {
             out.copy_from_slice(&self.marginals.identity);
             return Ok(());
         }
-        out.fill(0.0);
-        for row in self.probs.chunks_exact(self.n_id) {
-            for (o, &p) in out.iter_mut().zip(row) {
-                *o += p;
-            }
-        }
+        kernel::identity_sums(&self.probs, out);
         Ok(())
     }
 
@@ -68,11 +61,17 @@ impl Belief {
         if self.marginals_valid {
             return self.marginals.map_location;
         }
+        if self.n_id == 1 {
+            return kernel::argmax(&self.probs).0;
+        }
         let mut best = (0, f64::NEG_INFINITY);
-        for (l, row) in self.probs.chunks_exact(self.n_id).enumerate() {
-            let m: f64 = row.iter().sum();
+        // Location sums in stack blocks: no allocation, one pass.
+        let mut block = [0.0; 64];
+        for (b, part) in self.probs.chunks(64 * self.n_id).enumerate() {
+            let out = &mut block[..part.len() / self.n_id];
+            let (l, m) = kernel::location_sums(part, out);
             if m > best.1 {
-                best = (l, m);
+                best = (b * 64 + l, m);
             }
         }
         best.0
@@ -83,6 +82,11 @@ impl Belief {
     pub fn map_identity(&self) -> usize {
         if self.marginals_valid {
             return self.marginals.map_identity;
+        }
+        if self.n_id <= 8 {
+            let mut sums = [0.0; 8];
+            kernel::identity_sums(&self.probs, &mut sums[..self.n_id]);
+            return kernel::argmax(&sums[..self.n_id]).0;
         }
         let mut best = (0, f64::NEG_INFINITY);
         for i in 0..self.n_id {

@@ -1,0 +1,116 @@
+//! Property tests of the dispatched kernels: bit-identical to their
+//! undispatched bodies (baseline x86-64 code) and to naive loops in the
+//! documented summation order, for any length (whole chunks and tails).
+
+use proptest::prelude::*;
+
+use crate::kernel::{self, Marginals};
+
+/// Non-negative belief-like entries, some exactly zero, spanning many magnitudes.
+fn entries(max_len: usize) -> impl Strategy<Value = Vec<f64>> {
+    prop::collection::vec(
+        prop_oneof![Just(0.0), 1e-300f64..1e-200, 0.0f64..1.0, 1.0f64..1e6],
+        0..max_len,
+    )
+}
+
+/// The lane order of `kernel::sum`: lane `k` sums entries `j = k (mod 8)` of
+/// the whole chunks, the lanes reduce pairwise, then the tail adds in order.
+fn naive_sum(xs: &[f64]) -> f64 {
+    let whole = xs.len() / 8 * 8;
+    let mut lanes = [0.0; 8];
+    for (j, &x) in xs[..whole].iter().enumerate() {
+        lanes[j % 8] += x;
+    }
+    let head = ((lanes[0] + lanes[4]) + (lanes[1] + lanes[5]))
+        + ((lanes[2] + lanes[6]) + (lanes[3] + lanes[7]));
+    let mut tail = -0.0;
+    for &x in &xs[whole..] {
+        tail += x;
+    }
+    head + tail
+}
+
+fn bits(xs: &[f64]) -> Vec<u64> {
+    xs.iter().map(|x| x.to_bits()).collect()
+}
+
+proptest! {
+    #[test]
+    fn sum_and_scale_match_the_reference(xs in entries(200), factor in 1e-3f64..1e3) {
+        prop_assert_eq!(kernel::sum(&xs).to_bits(), naive_sum(&xs).to_bits());
+        prop_assert_eq!(kernel::sum(&xs).to_bits(), kernel::sum_body(&xs).to_bits());
+        let (mut a, mut b) = (xs.clone(), xs.clone());
+        kernel::scale(&mut a, factor);
+        kernel::scale_body(&mut b, factor);
+        prop_assert_eq!(bits(&a), bits(&b));
+        prop_assert_eq!(bits(&a), bits(&xs.iter().map(|x| x * factor).collect::<Vec<_>>()));
+    }
+
+    #[test]
+    fn weighing_matches_the_reference(pairs in prop::collection::vec((0.0f64..1.0, 0.0f32..2.0), 0..200)) {
+        let prior: Vec<f64> = pairs.iter().map(|p| p.0).collect();
+        let row: Vec<f32> = pairs.iter().map(|p| p.1).collect();
+        let wide: Vec<f64> = row.iter().map(|&v| f64::from(v)).collect();
+        let want: Vec<f64> = prior.iter().zip(&wide).map(|(p, l)| p * l).collect();
+        let mut out = vec![0.0; prior.len()];
+        let total = kernel::weigh_linear_f32(&prior, &row, &mut out);
+        prop_assert_eq!(bits(&out), bits(&want));
+        prop_assert_eq!(total.to_bits(), naive_sum(&want).to_bits());
+        let mut body = vec![0.0; prior.len()];
+        let t = kernel::weigh_sum(&prior, &row, &mut body, f64::from);
+        prop_assert_eq!((t.to_bits(), bits(&body)), (total.to_bits(), bits(&out)));
+        let total = kernel::weigh_linear(&prior, &wide, &mut out);
+        prop_assert_eq!(bits(&out), bits(&want));
+        prop_assert_eq!(total.to_bits(), naive_sum(&want).to_bits());
+    }
+
+    #[test]
+    fn log_weighing_and_range_match_their_bodies(pairs in prop::collection::vec((0.0f64..1.0, -800.0f64..0.0), 0..200)) {
+        let prior: Vec<f64> = pairs.iter().map(|p| p.0).collect();
+        let ll: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+        let r = kernel::range_and_probe(&ll);
+        let rb = kernel::range_and_probe_body(&ll);
+        prop_assert_eq!((r.0.to_bits(), r.1.to_bits(), r.2.to_bits()), (rb.0.to_bits(), rb.1.to_bits(), rb.2.to_bits()));
+        let (mut a, mut b) = (vec![0.0; ll.len()], vec![0.0; ll.len()]);
+        let ta = kernel::weigh_log(&prior, &ll, 0.0, &mut a);
+        let tb = kernel::weigh_log_body(&prior, &ll, 0.0, &mut b);
+        prop_assert_eq!((ta.to_bits(), bits(&a)), (tb.to_bits(), bits(&b)));
+    }
+
+    #[test]
+    fn fused_marginals_match_naive_loops(n_loc in 1usize..40, n_id in 1usize..12, seed in entries(480), factor in 1e-3f64..1e3) {
+        let n = n_loc * n_id;
+        let xs: Vec<f64> = (0..n).map(|k| seed.get(k).copied().unwrap_or(0.25)).collect();
+        let scaled: Vec<f64> = xs.iter().map(|x| x * factor).collect();
+        // Naive: location sums over i ascending, identity sums over l ascending, both from 0.
+        let mut loc = vec![0.0; n_loc];
+        let mut id = vec![0.0; n_id];
+        for l in 0..n_loc {
+            for i in 0..n_id {
+                loc[l] += scaled[l * n_id + i];
+                id[i] += scaled[l * n_id + i];
+            }
+        }
+        let mut got = xs.clone();
+        let mut m = Marginals::new(n_loc, n_id);
+        kernel::scale_with_marginals(&mut got, factor, &mut m);
+        prop_assert_eq!(bits(&got), bits(&scaled));
+        prop_assert_eq!(bits(&m.location), bits(&loc));
+        prop_assert_eq!(bits(&m.identity), bits(&id));
+        prop_assert_eq!(m.map_location, kernel::argmax(&loc).0);
+        prop_assert_eq!(m.map_identity, kernel::argmax(&id).0);
+        let mut body = xs.clone();
+        let mut mb = Marginals::new(n_loc, n_id);
+        kernel::scale_with_marginals_body(&mut body, factor, &mut mb);
+        prop_assert_eq!(&mb, &m);
+        // The lazy marginals of an unscaled belief, in the same order.
+        let mut lazy_id = vec![0.0; n_id];
+        kernel::identity_sums(&scaled, &mut lazy_id);
+        prop_assert_eq!(bits(&lazy_id), bits(&id));
+        let mut lazy_loc = vec![0.0; n_loc];
+        let best = kernel::location_sums(&scaled, &mut lazy_loc);
+        prop_assert_eq!(bits(&lazy_loc), bits(&loc));
+        prop_assert_eq!(best.0, m.map_location);
+    }
+}
