@@ -72,11 +72,30 @@ pub(crate) fn weigh_linear(prior: &[f64], lik: &[f64], out: &mut [f64]) -> f64 {
 
 /// `out[n] = prior[n] * lik[n]` with a single-precision row; returns the sum of
 /// `out` (one pass, bit-identical to `sum(out)` afterwards).
+///
+/// The row usually comes from a table larger than the cache (a replayed
+/// contact), so one entry of each of its 64-byte lines is loaded first: all its
+/// cache misses are then in flight at once instead of as far ahead as the
+/// out-of-order window reaches into the multiply loop.
 pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f64 {
     dispatch(
         #[inline(always)]
-        || weigh_sum(prior, lik, out, f64::from),
+        || {
+            touch_lines(lik);
+            weigh_sum(prior, lik, out, f64::from)
+        },
     )
+}
+
+/// Loads one entry per 64-byte line of `xs` (a software prefetch in safe code:
+/// the loads are independent, only their sum waits on them).
+#[inline(always)]
+fn touch_lines(xs: &[f32]) {
+    let mut any = 0.0f32;
+    for &x in xs.iter().step_by(16) {
+        any += x;
+    }
+    std::hint::black_box(any);
 }
 
 /// The fused multiply-and-sum pass of [`weigh_linear`] and [`weigh_linear_f32`]:
