@@ -61,8 +61,8 @@ pub(crate) fn argmax(xs: &[f64]) -> (usize, f64) {
 
 /// `out[n] = prior[n] * lik[n]`; returns the sum of `out`. All slices have one length.
 ///
-/// One pass: the products are summed as they are written, lane by lane in the
-/// order of [`sum`], so the total is bit-identical to `sum(out)` afterwards.
+/// The total is summed lane by lane in the order of [`sum`], so it is
+/// bit-identical to `sum(out)` afterwards.
 pub(crate) fn weigh_linear(prior: &[f64], lik: &[f64], out: &mut [f64]) -> f64 {
     dispatch(
         #[inline(always)]
@@ -71,7 +71,7 @@ pub(crate) fn weigh_linear(prior: &[f64], lik: &[f64], out: &mut [f64]) -> f64 {
 }
 
 /// `out[n] = prior[n] * lik[n]` with a single-precision row; returns the sum of
-/// `out` (one pass, bit-identical to `sum(out)` afterwards).
+/// `out` (bit-identical to `sum(out)` afterwards).
 ///
 /// The row usually comes from a table larger than the cache (a replayed
 /// contact), so one entry of each of its 64-byte lines is loaded first: all its
@@ -98,26 +98,26 @@ fn touch_lines(xs: &[f32]) {
     std::hint::black_box(any);
 }
 
-/// The fused multiply-and-sum pass of [`weigh_linear`] and [`weigh_linear_f32`]:
-/// the product of [P000 Eq. 3] and its normaliser [P000 Eq. 4].
+/// The multiply-and-sum of [`weigh_linear`] and [`weigh_linear_f32`]: the
+/// product of [P000 Eq. 3] and its normaliser [P000 Eq. 4].
+///
+/// Two loops over `out` (which stays in L1): a plain element-wise product, which
+/// the loop vectoriser turns into full-width code (conversions included), then
+/// [`sum_body`]'s lane sums. One fused loop is what LLVM's SLP vectoriser left
+/// scalar.
 #[inline(always)]
-pub(crate) fn weigh_sum<T: Copy>(prior: &[f64], lik: &[T], out: &mut [f64], wide: impl Fn(T) -> f64) -> f64 {
+pub(crate) fn weigh_sum<T: Copy>(
+    prior: &[f64],
+    lik: &[T],
+    out: &mut [f64],
+    wide: impl Fn(T) -> f64,
+) -> f64 {
     let n = out.len().min(prior.len()).min(lik.len());
     let (prior, lik, out) = (&prior[..n], &lik[..n], &mut out[..n]);
-    let (pc, pt) = prior.as_chunks::<LANES>();
-    let (lc, lt) = lik.as_chunks::<LANES>();
-    let (oc, ot) = out.as_chunks_mut::<LANES>();
-    let mut acc = [0.0; LANES];
-    for ((o, p), l) in oc.iter_mut().zip(pc).zip(lc) {
-        for k in 0..LANES {
-            o[k] = p[k] * wide(l[k]);
-            acc[k] += o[k];
-        }
-    }
-    for ((o, &p), &l) in ot.iter_mut().zip(pt).zip(lt) {
+    for ((o, &p), &l) in out.iter_mut().zip(prior).zip(lik) {
         *o = p * wide(l);
     }
-    reduce(acc) + ot.iter().sum::<f64>()
+    sum_body(out)
 }
 
 /// Marginals of a location-major joint belief [P000 Eqs. 5-6] and their MAP

@@ -13,6 +13,15 @@ use rand::RngExt;
 const SAMPLES: usize = 50;
 const CHANNELS: usize = 12;
 const TAPS_PER_CLASS: usize = 10;
+/// Half-width of the uniform noise and decay (samples) of the synthetic taps: chosen
+/// so a contact occupies as many `(channel, bin)` rows as the SOLID data do.
+///
+/// Measured with the default binning (100 bins over each channel's training range):
+/// `datasets/build/solid-2d` test taps occupy 182 rows of 1,200 on average (5-95 %:
+/// 124-228); the previous synthetic taps (noise 0.2, decay 10) 271 (249-293); these
+/// (0.06, 6) 180 (158-202). The bench prints its own figure at start.
+const NOISE: f64 = 0.06;
+const DECAY: f64 = 6.0;
 
 fn space() -> ClassSpace {
     abp_testkit::solid_space()
@@ -32,14 +41,30 @@ fn synthetic(space: &ClassSpace, seed: u64) -> ContactSet {
     for t in 0..n_taps {
         let n = t % space.len();
         for j in 0..SAMPLES {
-            let shape = (-(j as f64) / 10.0).exp();
+            let shape = (-(j as f64) / DECAY).exp();
             for k in 0..CHANNELS {
-                values.push(peaks[n * CHANNELS + k] * shape + rng.random_range(-0.2..0.2));
+                values.push(peaks[n * CHANNELS + k] * shape + rng.random_range(-NOISE..NOISE));
             }
         }
         classes.push(JointClass(n));
     }
     ContactSet::new(SAMPLES, CHANNELS, values, classes).unwrap()
+}
+
+/// Mean number of distinct `(channel, bin)` rows a contact of `set` occupies.
+fn mean_occupied(model: &HistogramModel, set: &ContactSet) -> f64 {
+    let mut seen = vec![false; CHANNELS * model.bins()];
+    let mut total = 0usize;
+    for t in 0..set.len() {
+        seen.fill(false);
+        for sample in set.contact(t).values().chunks_exact(CHANNELS) {
+            for (k, &v) in sample.iter().enumerate() {
+                seen[k * model.bins() + model.bin_of(k, v)] = true;
+            }
+        }
+        total += seen.iter().filter(|&&s| s).count();
+    }
+    total as f64 / set.len() as f64
 }
 
 /// The dense formulation the sparse kernel replaced: per-contact bin counts times the
@@ -94,6 +119,11 @@ fn benches(c: &mut Criterion) {
     let test = synthetic(&space, 2);
     let params = HistogramParams::default().check().unwrap();
     let model = HistogramModel::train(&space, &train, &params).unwrap();
+    eprintln!(
+        "synthetic test taps occupy {:.1} of {} (channel, bin) rows on average",
+        mean_occupied(&model, &test),
+        CHANNELS * model.bins()
+    );
 
     c.bench_function("likelihood_matrix 10k taps x 1k classes", |b| {
         b.iter(|| model.likelihood_matrix(black_box(&test)).unwrap())
