@@ -114,3 +114,29 @@ proptest! {
         prop_assert_eq!(best.0, m.map_location);
     }
 }
+
+proptest! {
+    /// A row that is zero wherever the belief has mass gives a zero normaliser:
+    /// an error, and the belief (and its cached marginals) unchanged.
+    #[test]
+    fn a_zero_normaliser_is_an_error(n_loc in 1usize..30, n_id in 1usize..7, support in prop::collection::vec(any::<bool>(), 1..200)) {
+        let labels: Vec<String> = (0..n_id).map(|i| format!("w{i}")).collect();
+        let label_refs: Vec<&str> = labels.iter().map(String::as_str).collect();
+        let space = abp_testkit::grid_space(&[n_loc], &label_refs);
+        let n = space.len();
+        let on = |k: usize| support[k % support.len()];
+        prop_assume!((0..n).any(on));
+        let weights: Vec<f64> = (0..n).map(|k| if on(k) { 1.0 + k as f64 } else { 0.0 }).collect();
+        let mut belief = crate::Belief::from_probs(&space, &weights).unwrap();
+        let before = belief.clone();
+        let (loc, id) = (belief.location_marginal(), belief.identity_marginal());
+        let row: Vec<f64> = (0..n).map(|k| if on(k) { 0.0 } else { 1.0 }).collect();
+        let table = crate::LikelihoodRows::new(n, row.clone()).unwrap();
+        let checked = belief.update_checked(table.row(0).unwrap());
+        prop_assert!(matches!(checked, Err(crate::FilterError::DegenerateBelief { total_mass }) if total_mass == 0.0));
+        prop_assert!(matches!(belief.update_lik(&row), Err(crate::FilterError::DegenerateBelief { .. })));
+        prop_assert_eq!(&belief, &before);
+        prop_assert_eq!(bits(&belief.location_marginal()), bits(&loc));
+        prop_assert_eq!(bits(&belief.identity_marginal()), bits(&id));
+    }
+}
