@@ -133,8 +133,11 @@ proptest! {
         let row: Vec<f64> = (0..n).map(|k| if on(k) { 0.0 } else { 1.0 }).collect();
         let table = crate::LikelihoodRows::new(n, row.clone()).unwrap();
         let checked = belief.update_checked(table.row(0).unwrap());
-        prop_assert!(matches!(checked, Err(crate::FilterError::DegenerateBelief { total_mass }) if total_mass == 0.0));
-        prop_assert!(matches!(belief.update_lik(&row), Err(crate::FilterError::DegenerateBelief { .. })));
+        let zero = matches!(checked, Err(crate::FilterError::DegenerateBelief { total_mass }) if total_mass == 0.0);
+        prop_assert!(zero, "checked update: {:?}", checked);
+        let lik = belief.update_lik(&row);
+        let zero = matches!(lik, Err(crate::FilterError::DegenerateBelief { .. }));
+        prop_assert!(zero, "linear update: {:?}", lik);
         prop_assert_eq!(&belief, &before);
         prop_assert_eq!(bits(&belief.location_marginal()), bits(&loc));
         prop_assert_eq!(bits(&belief.identity_marginal()), bits(&id));
