@@ -142,6 +142,14 @@ fn benches(c: &mut Criterion) {
     // The confirmed explorer after contacts that confirm the model (trust ~1 - 2e-4),
     // so nearly every timed choice ranks the 63 untaken actions: its costly branch.
     let mut confirmed = abp_policy::InfoGainConfirmed::new(
+        InfoGainActions::new(&space, predictor.clone(), &InfoGainActionParams::default()).unwrap(),
+        initial.clone(),
+        1,
+    )
+    .unwrap();
+    // The reliable explorer after the same contacts (trust ~0.85): most timed
+    // choices rank the untaken actions, the others draw without scoring.
+    let mut reliable = abp_policy::InfoGainReliable::new(
         InfoGainActions::new(&space, predictor, &InfoGainActionParams::default()).unwrap(),
         initial,
         1,
@@ -152,8 +160,11 @@ fn benches(c: &mut Criterion) {
     for _ in 0..10 {
         confirmed.choose(&sure, &mut rng).unwrap();
         confirmed.observe(0, &surer).unwrap();
+        reliable.choose(&sure, &mut rng).unwrap();
+        reliable.observe(0, &surer).unwrap();
     }
     assert!(confirmed.trust() > 0.999);
+    assert!(reliable.trust() > 0.8, "{}", reliable.trust());
     let mut g = c.benchmark_group("info_gain_palpation_64x3_k5");
     g.bench_function("greedy_choose", |b| {
         b.iter(|| black_box(greedy.choose(black_box(&belief), &mut rng).unwrap()))
@@ -172,6 +183,15 @@ fn benches(c: &mut Criterion) {
     });
     g.bench_function("confirmed_choose", |b| {
         b.iter(|| black_box(confirmed.choose(black_box(&belief), &mut rng).unwrap()))
+    });
+    g.bench_function("reliable_choose", |b| {
+        b.iter(|| black_box(reliable.choose(black_box(&belief), &mut rng).unwrap()))
+    });
+    g.bench_function("reliable_observe", |b| {
+        b.iter(|| {
+            reliable.observe(0, black_box(&surer)).unwrap();
+            black_box(reliable.trust())
+        })
     });
     g.finish();
 

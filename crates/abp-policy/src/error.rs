@@ -113,6 +113,18 @@ pub enum PolicyError {
         /// The size given.
         found: usize,
     },
+    /// The posterior over a contact's informativeness lost its normaliser
+    /// (zero or not finite) after a contact: cannot happen for finite beliefs,
+    /// reported instead of a belief that is not normalised.
+    #[error(
+        "the informativeness posterior has normaliser {value} after contact {contact}; it must be finite and > 0"
+    )]
+    ReliabilityNormaliser {
+        /// The contact of the trial (0-based) whose update lost the normaliser.
+        contact: usize,
+        /// The normaliser found.
+        value: f64,
+    },
     /// A row given to a contact predictor names an action or class it does not have.
     #[error("predicted {what} {index} is out of range 0..{count}")]
     PredictorIndex {

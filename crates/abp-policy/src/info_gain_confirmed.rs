@@ -6,10 +6,10 @@
 //! paper's; only the choice of the next action differs.
 
 use abp_filter::Belief;
-use rand::{Rng, RngExt};
+use rand::Rng;
 
-use crate::untaken::UntakenRanking;
-use crate::{ActionPolicy, InfoGainActions, InitialExploration, PolicyError, Result};
+use crate::trusted::TrustedChoice;
+use crate::{ActionPolicy, InfoGainActions, InitialExploration, Result};
 
 /// Information gain whose ranking is followed with the probability that the
 /// model is right about the current trial, else random exploration without
@@ -49,13 +49,7 @@ use crate::{ActionPolicy, InfoGainActions, InitialExploration, PolicyError, Resu
 /// the first call.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InfoGainConfirmed {
-    inner: InfoGainActions,
-    initial: InitialExploration,
-    candidates: usize,
-    step: usize,
-    untaken: UntakenRanking,
-    /// The belief at the latest `choose` (before the contact).
-    before: Vec<f64>,
+    choice: TrustedChoice,
     /// `log P(M1 | contacts) / P(M0 | contacts)` of this trial.
     log_odds: f64,
 }
@@ -67,40 +61,23 @@ impl InfoGainConfirmed {
     ///
     /// Errors: `candidates == 0` ([`PolicyError::InvalidCount`]) or an initial
     /// exploration over another number of actions ([`PolicyError::PredictorShape`]).
+    ///
+    /// [`PolicyError::InvalidCount`]: crate::PolicyError::InvalidCount
+    /// [`PolicyError::PredictorShape`]: crate::PolicyError::PredictorShape
     pub fn new(
         inner: InfoGainActions,
         initial: InitialExploration,
         candidates: usize,
     ) -> Result<Self> {
-        let n = inner.predictor().n_actions();
-        if initial.n_actions() != n {
-            return Err(PolicyError::PredictorShape {
-                what: "initial exploration actions vs predictor actions",
-                expected: n,
-                found: initial.n_actions(),
-            });
-        }
-        if candidates == 0 {
-            return Err(PolicyError::InvalidCount {
-                name: "candidates",
-                value: 0,
-                range: ">= 1",
-            });
-        }
         Ok(Self {
-            inner,
-            initial,
-            candidates: candidates.min(n),
-            step: 0,
-            untaken: UntakenRanking::new(n),
-            before: Vec::new(),
+            choice: TrustedChoice::new(inner, initial, candidates)?,
             log_odds: 0.0,
         })
     }
 
     /// The number of best-ranked actions a choice under `M1` is drawn from.
     pub fn candidates(&self) -> usize {
-        self.candidates
+        self.choice.candidates()
     }
 
     /// `P(M1 | contacts of this trial)`: the probability that the model is
@@ -110,128 +87,27 @@ impl InfoGainConfirmed {
     }
 }
 
-/// `log P(z | M1) / P(z | M0)` of one contact from the belief `before` and
-/// `after` its update (see [`InfoGainConfirmed`]): `log N - log sum_c after[c] /
-/// before[c]` over the `N` classes with `before[c] > 0`, computed in the log
-/// domain (finite for any normalised beliefs of equal length; 0 when no class
-/// has positive belief).
-pub(crate) fn confirmation(before: &[f64], after: &[f64]) -> f64 {
-    let ratio = |(&b, &a): (&f64, &f64)| {
-        (b >= f64::MIN_POSITIVE && a >= f64::MIN_POSITIVE).then(|| a.ln() - b.ln())
-    };
-    let n = before.iter().filter(|&&b| b >= f64::MIN_POSITIVE).count();
-    let Some(max) = before
-        .iter()
-        .zip(after)
-        .filter_map(ratio)
-        .max_by(f64::total_cmp)
-    else {
-        return 0.0;
-    };
-    let sum: f64 = before
-        .iter()
-        .zip(after)
-        .filter_map(ratio)
-        .map(|r| (r - max).exp())
-        .sum();
-    (n as f64).ln() - (max + sum.ln())
-}
-
 impl ActionPolicy for InfoGainConfirmed {
     fn name(&self) -> &str {
         "info_gain_confirmed"
     }
 
     fn n_actions(&self) -> usize {
-        self.untaken.n_actions()
+        self.choice.n_actions()
     }
 
     fn choose(&mut self, belief: &Belief, rng: &mut dyn Rng) -> Result<usize> {
-        self.before.clear();
-        self.before.extend_from_slice(belief.probs());
-        let step = self.step;
-        self.step += 1;
-        if let Some(a) = self.initial.at(step) {
-            return Ok(a);
-        }
-        if rng.random::<f64>() < self.trust() {
-            let inner = &mut self.inner;
-            self.untaken.draw_best(
-                self.candidates,
-                |a| inner.expected_objective(belief, a),
-                rng,
-            )
-        } else {
-            self.untaken.draw_best(usize::MAX, |_| Ok(0.0), rng)
-        }
+        let trust = self.trust();
+        self.choice.choose(belief, trust, rng)
     }
 
     fn observe(&mut self, action: usize, belief: &Belief) -> Result<()> {
-        self.untaken.mark(action)?;
-        if self.before.len() != belief.len() {
-            return Err(PolicyError::PredictorShape {
-                what: "belief classes after the contact vs before it",
-                expected: self.before.len(),
-                found: belief.len(),
-            });
-        }
-        self.log_odds += confirmation(&self.before, belief.probs());
+        self.log_odds += self.choice.observe(action, belief)?;
         Ok(())
     }
 
     fn reset(&mut self) {
-        self.step = 0;
-        self.untaken.reset();
+        self.choice.reset();
         self.log_odds = 0.0;
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use proptest::prelude::*;
-
-    #[test]
-    fn a_first_contact_from_a_uniform_belief_tells_nothing() {
-        assert!(confirmation(&[0.25; 4], &[0.7, 0.1, 0.1, 0.1]).abs() < 1e-12);
-    }
-
-    #[test]
-    fn agreeing_contacts_confirm_and_contradicting_ones_refute() {
-        let before = [0.8, 0.1, 0.1];
-        assert!(confirmation(&before, &[0.95, 0.025, 0.025]) > 0.0);
-        assert!(confirmation(&before, &[0.3, 0.6, 0.1]) < 0.0);
-        // A contact that leaves the belief unchanged has likelihood 1 for every
-        // class: both hypotheses predict it equally.
-        assert!(confirmation(&before, &before).abs() < 1e-12);
-        // No class with positive belief: no information.
-        assert_eq!(confirmation(&[0.0, 0.0], &[0.5, 0.5]), 0.0);
-    }
-
-    fn normalised(w: &[f64]) -> Vec<f64> {
-        let s: f64 = w.iter().sum();
-        w.iter().map(|x| x / s).collect()
-    }
-
-    proptest! {
-        /// The increment is the log ratio of the two predictive probabilities
-        /// computed from the likelihoods directly, finite and at most `log N`.
-        #[test]
-        fn the_increment_is_the_log_predictive_ratio(
-            (b, l) in (2usize..6).prop_flat_map(|n| (
-                prop::collection::vec(1e-6f64..1.0, n),
-                prop::collection::vec(1e-6f64..1.0, n),
-            ))
-        ) {
-            let before = normalised(&b);
-            let after = normalised(&before.iter().zip(&l).map(|(b, l)| b * l).collect::<Vec<_>>());
-            let n = before.len() as f64;
-            let m1: f64 = before.iter().zip(&l).map(|(b, l)| b * l).sum();
-            let m0: f64 = l.iter().sum::<f64>() / n;
-            let inc = confirmation(&before, &after);
-            prop_assert!(inc.is_finite());
-            prop_assert!(inc <= n.ln() + 1e-12);
-            prop_assert!((inc - (m1 / m0).ln()).abs() < 1e-9, "{inc} vs {}", (m1 / m0).ln());
-        }
     }
 }

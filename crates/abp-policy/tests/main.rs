@@ -3,5 +3,6 @@
 mod exploration;
 mod info_gain;
 mod info_gain_confirmed;
+mod info_gain_reliable;
 mod info_gain_robust;
 mod policies;

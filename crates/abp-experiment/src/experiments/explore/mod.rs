@@ -29,7 +29,10 @@
 //!   the tempered, log-loss and blocked variants, and `InfoGainConfirmed` /
 //!   `InfoGainConfirmedRobust` ([`abp_policy::InfoGainConfirmed`]: the ranking
 //!   followed with the per-trial probability that the contacts confirm the
-//!   model, else random exploration without repeats).
+//!   model, else random exploration without repeats), and `InfoGainReliable` /
+//!   `InfoGainReliableRobust` ([`abp_policy::InfoGainReliable`]: the ranking
+//!   followed with the posterior mean probability that a contact of the trial
+//!   is informative).
 //!
 //! Nothing here depends on one dataset: the action axis's name and unit come
 //! from the manifest, the cap defaults to the number of actions.
@@ -99,6 +102,13 @@ pub enum ExplorePolicy {
     /// [`Self::InfoGainConfirmed`] whose choice under the model is the uniform draw
     /// among the `k` best untaken actions (`k` as `InfoGainRobust`).
     InfoGainConfirmedRobust,
+    /// Greedy expected entropy among untaken actions with the posterior mean
+    /// probability that the trial's contacts are informative, else a uniform draw
+    /// among untaken actions ([`abp_policy::InfoGainReliable`] with one candidate).
+    InfoGainReliable,
+    /// [`Self::InfoGainReliable`] whose trusted choice is the uniform draw among
+    /// the `k` best untaken actions (`k` as `InfoGainRobust`).
+    InfoGainReliableRobust,
 }
 
 /// Which recordings the experiment fits and which it replays.
@@ -132,6 +142,8 @@ impl ExplorePolicy {
             Self::InfoGainBlocked => "info-gain-blocked",
             Self::InfoGainConfirmed => "info-gain-confirmed",
             Self::InfoGainConfirmedRobust => "info-gain-confirmed-robust",
+            Self::InfoGainReliable => "info-gain-reliable",
+            Self::InfoGainReliableRobust => "info-gain-reliable-robust",
         }
     }
 
@@ -156,6 +168,8 @@ impl ExplorePolicy {
                 | Self::InfoGainBlocked
                 | Self::InfoGainConfirmed
                 | Self::InfoGainConfirmedRobust
+                | Self::InfoGainReliable
+                | Self::InfoGainReliableRobust
         )
     }
 
@@ -185,6 +199,8 @@ impl ExplorePolicy {
             Self::InfoGainBlocked => 14,
             Self::InfoGainConfirmed => 15,
             Self::InfoGainConfirmedRobust => 16,
+            Self::InfoGainReliable => 17,
+            Self::InfoGainReliableRobust => 18,
         }
     }
 }

@@ -5,8 +5,8 @@ use abp_filter::Belief;
 use abp_loop::{ActionDecision, ActionScratch, EpisodeLimits, run_action_episode};
 use abp_policy::{
     ActionPolicy, ExplorationParams, InfoGainActionParams, InfoGainActions, InfoGainConfirmed,
-    InfoGainParams, InfoGainRobust, InfoGainSpread, IntrinsicMotivation, IntrinsicParams,
-    IntrinsicProgress, LogLossActions, Objective, RandomExploration,
+    InfoGainParams, InfoGainReliable, InfoGainRobust, InfoGainSpread, IntrinsicMotivation,
+    IntrinsicParams, IntrinsicProgress, LogLossActions, Objective, RandomExploration,
 };
 use rand::{Rng, RngExt};
 
@@ -118,6 +118,14 @@ pub(super) fn build(s: &Setup, p: ExplorePolicy, theta: f64) -> Result<Box<dyn A
             Box::new(InfoGainConfirmed::new(gain(Vec::new())?, init()?, 1)?)
         }
         ExplorePolicy::InfoGainConfirmedRobust => Box::new(InfoGainConfirmed::new(
+            gain(Vec::new())?,
+            init()?,
+            s.candidates,
+        )?),
+        ExplorePolicy::InfoGainReliable => {
+            Box::new(InfoGainReliable::new(gain(Vec::new())?, init()?, 1)?)
+        }
+        ExplorePolicy::InfoGainReliableRobust => Box::new(InfoGainReliable::new(
             gain(Vec::new())?,
             init()?,
             s.candidates,

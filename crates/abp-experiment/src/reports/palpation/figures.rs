@@ -28,6 +28,8 @@ fn colour(p: ExplorePolicy) -> RGBColor {
         ExplorePolicy::InfoGainBlocked => RGBColor(255, 187, 120),
         ExplorePolicy::InfoGainConfirmed => RGBColor(0, 0, 205),
         ExplorePolicy::InfoGainConfirmedRobust => RGBColor(34, 139, 34),
+        ExplorePolicy::InfoGainReliable => RGBColor(199, 21, 133),
+        ExplorePolicy::InfoGainReliableRobust => RGBColor(184, 134, 11),
     }
 }
 

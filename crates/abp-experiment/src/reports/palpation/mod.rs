@@ -105,6 +105,21 @@ pub(crate) fn write_palpation(
              likelihood under both.",
         );
     }
+    if config.policies.iter().any(|p| {
+        matches!(
+            p,
+            ExplorePolicy::InfoGainReliable | ExplorePolicy::InfoGainReliableRobust
+        )
+    }) {
+        report.paragraph(
+            "info-gain-reliable and info-gain-reliable-robust follow the information-gain ranking \
+             (greedy among untaken actions, or the draw among the k best) with the posterior mean \
+             probability that a contact of the trial is informative, else draw uniformly among the \
+             untaken actions: each contact is informative with an unknown probability (uniform prior \
+             at the trial's start), its predictive probability the mixture of the model's and the \
+             no-information one; the posterior is integrated on 128 equal cells.",
+        );
+    }
     report.heading("Summary");
     let header: Vec<String> = ["policy", "theta", "mean contacts", "error", "capped"]
         .map(String::from)
