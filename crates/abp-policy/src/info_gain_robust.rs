@@ -61,24 +61,11 @@ impl InfoGainRobust {
         candidates: usize,
     ) -> Result<Self> {
         let n = inner.predictor().n_actions();
-        if initial.n_actions() != n {
-            return Err(PolicyError::PredictorShape {
-                what: "initial exploration actions vs predictor actions",
-                expected: n,
-                found: initial.n_actions(),
-            });
-        }
-        if candidates == 0 {
-            return Err(PolicyError::InvalidCount {
-                name: "candidates",
-                value: 0,
-                range: ">= 1",
-            });
-        }
+        let candidates = checked_candidates(&inner, &initial, candidates)?;
         Ok(Self {
             inner,
             initial,
-            candidates: candidates.min(n),
+            candidates,
             step: 0,
             untaken: UntakenRanking::new(n),
         })
@@ -88,6 +75,33 @@ impl InfoGainRobust {
     pub fn candidates(&self) -> usize {
         self.candidates
     }
+}
+
+/// The candidate count of a k-best explorer over `inner`'s actions (at most the
+/// number of actions). Errors: `candidates == 0` ([`PolicyError::InvalidCount`])
+/// or an initial exploration over another number of actions
+/// ([`PolicyError::PredictorShape`]).
+pub(crate) fn checked_candidates(
+    inner: &InfoGainActions,
+    initial: &InitialExploration,
+    candidates: usize,
+) -> Result<usize> {
+    let n = inner.predictor().n_actions();
+    if initial.n_actions() != n {
+        return Err(PolicyError::PredictorShape {
+            what: "initial exploration actions vs predictor actions",
+            expected: n,
+            found: initial.n_actions(),
+        });
+    }
+    if candidates == 0 {
+        return Err(PolicyError::InvalidCount {
+            name: "candidates",
+            value: 0,
+            range: ">= 1",
+        });
+    }
+    Ok(candidates.min(n))
 }
 
 impl ActionPolicy for InfoGainRobust {

@@ -8,6 +8,7 @@
 use abp_filter::Belief;
 use rand::{Rng, RngExt};
 
+use crate::info_gain_robust::checked_candidates;
 use crate::untaken::UntakenRanking;
 use crate::{InfoGainActions, InitialExploration, PolicyError, Result};
 
@@ -67,24 +68,11 @@ impl TrustedChoice {
         candidates: usize,
     ) -> Result<Self> {
         let n = inner.predictor().n_actions();
-        if initial.n_actions() != n {
-            return Err(PolicyError::PredictorShape {
-                what: "initial exploration actions vs predictor actions",
-                expected: n,
-                found: initial.n_actions(),
-            });
-        }
-        if candidates == 0 {
-            return Err(PolicyError::InvalidCount {
-                name: "candidates",
-                value: 0,
-                range: ">= 1",
-            });
-        }
+        let candidates = checked_candidates(&inner, &initial, candidates)?;
         Ok(Self {
             inner,
             initial,
-            candidates: candidates.min(n),
+            candidates,
             step: 0,
             untaken: UntakenRanking::new(n),
             before: Vec::new(),

@@ -3,101 +3,26 @@
 //! moves with the trial's contacts (up when they agree, down when they
 //! contradict), and bad input as errors.
 
-use abp_core::{ClassSpace, Identity, stream_rng};
+use abp_core::stream_rng;
 use abp_filter::Belief;
-use abp_policy::{
-    ActionPolicy, ContactPredictor, ExplorationParams, InfoGainActionParams, InfoGainActions,
-    InfoGainConfirmed, InfoGainParams, PolicyError,
-};
+use abp_policy::{ActionPolicy, InfoGainConfirmed};
 use proptest::prelude::*;
 
-fn space(n_id: usize) -> ClassSpace {
-    ClassSpace::identity_only(
-        Identity::labelled("object", (0..n_id).map(|i| format!("o{i}"))).unwrap(),
-    )
-    .unwrap()
-}
-
-/// `n_actions` actions over `n_id` classes; at action `a` the row of class `c`
-/// is `0` at `c` and `-sharp[a]` elsewhere.
-fn predictor(n_id: usize, sharp: &[f64]) -> ContactPredictor {
-    let mut b = ContactPredictor::builder(sharp.len(), n_id).unwrap();
-    for (a, &s) in sharp.iter().enumerate() {
-        for c in 0..n_id {
-            let row: Vec<f64> = (0..n_id).map(|m| if m == c { 0.0 } else { -s }).collect();
-            b.push_log_row(a, c, &row).unwrap();
-        }
-    }
-    b.build().unwrap()
-}
+use crate::trusted::{
+    actions_are_valid_distinct_and_reproducible, explorer,
+    initial_exploration_first_and_bad_input_errors, problem, space,
+};
 
 fn confirmed(n_id: usize, sharp: &[f64], initial: &[usize], k: usize) -> InfoGainConfirmed {
-    let inner = InfoGainActions::new(
-        &space(n_id),
-        predictor(n_id, sharp),
-        &InfoGainActionParams::new([], InfoGainParams::exact(Default::default())),
-    )
-    .unwrap();
-    let init = ExplorationParams::new(initial.to_vec())
-        .check(sharp.len())
-        .unwrap();
-    InfoGainConfirmed::new(inner, init, k).unwrap()
-}
-
-/// One trial of `n` choices; the belief after contact `t` is `beliefs[t % len]`.
-fn trial(p: &mut InfoGainConfirmed, beliefs: &[Belief], seed: u64, n: usize) -> Vec<usize> {
-    let mut rng = stream_rng(seed, &[15]);
-    p.reset();
-    let mut current = 0;
-    (0..n)
-        .map(|t| {
-            let a = p.choose(&beliefs[current], &mut rng).unwrap();
-            current = (t + 1) % beliefs.len();
-            p.observe(a, &beliefs[current]).unwrap();
-            assert!((0.0..=1.0).contains(&p.trust()), "trust {}", p.trust());
-            a
-        })
-        .collect()
-}
-
-fn problem() -> impl Strategy<Value = (usize, Vec<f64>, Vec<Vec<f64>>, usize, u64)> {
-    (2usize..=4, 1usize..=8).prop_flat_map(|(n_id, n_act)| {
-        (
-            Just(n_id),
-            prop::collection::vec(0.0f64..8.0, n_act),
-            prop::collection::vec(prop::collection::vec(1e-9f64..1.0, n_id), 1..4),
-            1usize..=n_act + 1,
-            any::<u64>(),
-        )
-    })
+    explorer(n_id, sharp, initial, k)
 }
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
 
     #[test]
-    fn actions_are_valid_distinct_within_a_trial_and_reproducible(
-        (n_id, sharp, ws, k, seed) in problem()
-    ) {
-        let n = sharp.len();
-        let beliefs: Vec<Belief> = ws
-            .iter()
-            .map(|w| Belief::from_probs(&space(n_id), w).unwrap())
-            .collect();
-        let mut p = confirmed(n_id, &sharp, &[], k);
-        let a = trial(&mut p, &beliefs, seed, 2 * n);
-        prop_assert!(a.iter().all(|&x| x < n));
-        for half in [&a[..n], &a[n..]] {
-            let mut seen = half.to_vec();
-            seen.sort_unstable();
-            seen.dedup();
-            prop_assert_eq!(seen.len(), n, "{:?}", a);
-        }
-        let trust = p.trust();
-        prop_assert!(trust.is_finite());
-        prop_assert_eq!(&trial(&mut p, &beliefs, seed, 2 * n), &a, "same seed, same trial");
-        prop_assert_eq!(p.trust(), trust);
-        prop_assert_eq!(p.candidates(), k.min(n));
+    fn actions_are_valid_distinct_within_a_trial_and_reproducible(case in problem()) {
+        actions_are_valid_distinct_and_reproducible::<InfoGainConfirmed>(case)?;
     }
 }
 
@@ -156,44 +81,5 @@ fn a_trial_that_confirms_the_model_follows_the_ranking() {
 
 #[test]
 fn the_initial_exploration_comes_first_and_bad_input_is_an_error() {
-    let s = space(3);
-    let belief = Belief::uniform(&s);
-    let mut p = confirmed(3, &[1.0, 5.0, 2.0, 0.5], &[3, 0], 2);
-    let a = trial(&mut p, std::slice::from_ref(&belief), 4, 4);
-    assert_eq!(&a[..2], &[3, 0]);
-    assert!(matches!(
-        p.observe(9, &belief),
-        Err(PolicyError::UnknownAction { action: 9, .. })
-    ));
-    // A belief over other classes after the contact than before it.
-    p.choose(&belief, &mut stream_rng(1, &[1])).unwrap();
-    assert!(matches!(
-        p.observe(0, &Belief::uniform(&space(2))),
-        Err(PolicyError::PredictorShape { .. })
-    ));
-    let inner = || {
-        InfoGainActions::new(
-            &s,
-            predictor(3, &[1.0, 2.0]),
-            &InfoGainActionParams::new([], InfoGainParams::default()),
-        )
-        .unwrap()
-    };
-    let two = ExplorationParams::default().check(2).unwrap();
-    assert!(matches!(
-        InfoGainConfirmed::new(inner(), two.clone(), 0),
-        Err(PolicyError::InvalidCount {
-            name: "candidates",
-            ..
-        })
-    ));
-    let three = ExplorationParams::default().check(3).unwrap();
-    assert!(matches!(
-        InfoGainConfirmed::new(inner(), three, 1),
-        Err(PolicyError::PredictorShape { .. })
-    ));
-    assert_eq!(
-        InfoGainConfirmed::new(inner(), two, 1).unwrap().name(),
-        "info_gain_confirmed"
-    );
+    initial_exploration_first_and_bad_input_errors::<InfoGainConfirmed>("info_gain_confirmed");
 }

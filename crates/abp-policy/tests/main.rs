@@ -6,3 +6,4 @@ mod info_gain_confirmed;
 mod info_gain_reliable;
 mod info_gain_robust;
 mod policies;
+mod trusted;
