@@ -78,8 +78,11 @@ def tcp_server(xtask, dataset_dir):
 
 def tapper_run_over(client, dataset, seed, policy="fixation_noise"):
     """Configures and replays one session over the bridge; returns the step replies."""
+    # The fixation point and relocation noise only where the policy reads them (an
+    # option a policy does not read is an error naming it).
+    steering = {"sigma": 1.0, "fixation": [2.5]} if policy == "fixation_noise" else {}
     reply = client.send(op="configure", session="s", policy=policy, theta_id=[0.6, 0.999],
-                        sigma=1.0, fixation=[2.5], seed=seed, max_contacts=15, id=1)
+                        seed=seed, max_contacts=15, id=1, **steering)
     assert reply["op"] == "configured" and reply["kind"] == "tapper" and reply["id"] == 1, reply
 
     class Remote:
