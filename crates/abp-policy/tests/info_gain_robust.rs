@@ -2,46 +2,18 @@
 //! trial until every action was taken, determinism for a seed, the choice drawn
 //! from the `k` best-ranked actions, and the training-split rule for `k`.
 
-use abp_core::{ClassSpace, Identity, stream_rng};
+use abp_core::stream_rng;
 use abp_filter::Belief;
 use abp_policy::{
-    ActionPolicy, ContactPredictor, ExplorationParams, InfoGainActionParams, InfoGainActions,
-    InfoGainParams, InfoGainRobust, InfoGainSpread, PolicyError, plausibly_best_count,
+    ActionPolicy, ExplorationParams, InfoGainActionParams, InfoGainActions, InfoGainParams,
+    InfoGainRobust, InfoGainSpread, PolicyError, plausibly_best_count,
 };
 use proptest::prelude::*;
 
-fn space(n_id: usize) -> ClassSpace {
-    ClassSpace::identity_only(
-        Identity::labelled("object", (0..n_id).map(|i| format!("o{i}"))).unwrap(),
-    )
-    .unwrap()
-}
-
-/// `n_actions` actions over `n_id` classes; at action `a` the row of class `c`
-/// is `0` at `c` and `-sharp[a]` elsewhere (a larger `sharp` is more informative).
-fn predictor(n_id: usize, sharp: &[f64]) -> ContactPredictor {
-    let mut b = ContactPredictor::builder(sharp.len(), n_id).unwrap();
-    for (a, &s) in sharp.iter().enumerate() {
-        for c in 0..n_id {
-            let row: Vec<f64> = (0..n_id).map(|m| if m == c { 0.0 } else { -s }).collect();
-            b.push_log_row(a, c, &row).unwrap();
-        }
-    }
-    b.build().unwrap()
-}
+use crate::trusted::{constructor_errors, k_best, predictor, space};
 
 fn robust(n_id: usize, sharp: &[f64], initial: &[usize], k: usize) -> InfoGainRobust {
-    let s = space(n_id);
-    let inner = InfoGainActions::new(
-        &s,
-        predictor(n_id, sharp),
-        &InfoGainActionParams::new([], InfoGainParams::exact(Default::default())),
-    )
-    .unwrap();
-    let init = ExplorationParams::new(initial.to_vec())
-        .check(sharp.len())
-        .unwrap();
-    InfoGainRobust::new(inner, init, k).unwrap()
+    k_best(InfoGainRobust::new, n_id, sharp, initial, k)
 }
 
 /// One trial of `n` choices from a fixed belief.
@@ -172,32 +144,7 @@ fn the_initial_exploration_comes_first_and_bad_input_is_an_error() {
         p.observe(9, &belief),
         Err(PolicyError::UnknownAction { action: 9, .. })
     ));
-    let s = space(3);
-    let inner = || {
-        InfoGainActions::new(
-            &s,
-            predictor(3, &[1.0, 2.0]),
-            &InfoGainActionParams::new([], InfoGainParams::default()),
-        )
-        .unwrap()
-    };
-    let two = ExplorationParams::default().check(2).unwrap();
-    assert!(matches!(
-        InfoGainRobust::new(inner(), two.clone(), 0),
-        Err(PolicyError::InvalidCount {
-            name: "candidates",
-            ..
-        })
-    ));
-    let three = ExplorationParams::default().check(3).unwrap();
-    assert!(matches!(
-        InfoGainRobust::new(inner(), three, 1),
-        Err(PolicyError::PredictorShape { .. })
-    ));
-    assert_eq!(
-        InfoGainRobust::new(inner(), two, 1).unwrap().name(),
-        "info_gain_robust"
-    );
+    constructor_errors(InfoGainRobust::new, "info_gain_robust");
 }
 
 #[test]

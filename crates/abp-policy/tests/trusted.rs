@@ -1,5 +1,6 @@
-//! What the tests of the two explorers that weigh the trial's trust in the
-//! model share ([`InfoGainConfirmed`] and [`InfoGainReliable`], both built on
+//! What the tests of the k-best explorers share (the constructor checks, also
+//! used by [`abp_policy::InfoGainRobust`]'s tests), and of the two that weigh the
+//! trial's trust in the model ([`InfoGainConfirmed`] and [`InfoGainReliable`], both built on
 //! `abp_policy`'s trusted choice): the predictor fixture, one trial, the
 //! problem strategy, the property that actions are valid, distinct within a
 //! trial and reproducible, and the initial exploration and bad-input checks.
@@ -69,6 +70,18 @@ pub(crate) fn predictor(n_id: usize, sharp: &[f64]) -> ContactPredictor {
 
 /// The explorer over [`predictor`] with exact expectations.
 pub(crate) fn explorer<P: Trusting>(n_id: usize, sharp: &[f64], initial: &[usize], k: usize) -> P {
+    k_best(P::build, n_id, sharp, initial, k)
+}
+
+/// A k-best explorer `build(inner, initial, k)` over [`predictor`] with exact
+/// expectations and the initial exploration `initial`.
+pub(crate) fn k_best<P>(
+    build: impl FnOnce(InfoGainActions, InitialExploration, usize) -> Result<P, PolicyError>,
+    n_id: usize,
+    sharp: &[f64],
+    initial: &[usize],
+    k: usize,
+) -> P {
     let inner = InfoGainActions::new(
         &space(n_id),
         predictor(n_id, sharp),
@@ -78,7 +91,7 @@ pub(crate) fn explorer<P: Trusting>(n_id: usize, sharp: &[f64], initial: &[usize
     let init = ExplorationParams::new(initial.to_vec())
         .check(sharp.len())
         .unwrap();
-    P::build(inner, init, k).unwrap()
+    build(inner, init, k).unwrap()
 }
 
 /// One trial of `n` choices; the belief after contact `t` is `beliefs[t % len]`.
@@ -162,9 +175,19 @@ pub(crate) fn initial_exploration_first_and_bad_input_errors<P: Trusting>(name: 
         p.observe(0, &Belief::uniform(&space(2))),
         Err(PolicyError::PredictorShape { .. })
     ));
+    constructor_errors(P::build, name);
+}
+
+/// The constructor of a k-best explorer (`build(inner, initial, candidates)`):
+/// zero candidates and an initial exploration over another number of actions
+/// than the predictor's are errors; a valid one is called `name`.
+pub(crate) fn constructor_errors<P: ActionPolicy>(
+    build: impl Fn(InfoGainActions, InitialExploration, usize) -> Result<P, PolicyError>,
+    name: &str,
+) {
     let inner = || {
         InfoGainActions::new(
-            &s,
+            &space(3),
             predictor(3, &[1.0, 2.0]),
             &InfoGainActionParams::new([], InfoGainParams::default()),
         )
@@ -172,7 +195,7 @@ pub(crate) fn initial_exploration_first_and_bad_input_errors<P: Trusting>(name: 
     };
     let two = ExplorationParams::default().check(2).unwrap();
     assert!(matches!(
-        P::build(inner(), two.clone(), 0),
+        build(inner(), two.clone(), 0),
         Err(PolicyError::InvalidCount {
             name: "candidates",
             ..
@@ -180,8 +203,8 @@ pub(crate) fn initial_exploration_first_and_bad_input_errors<P: Trusting>(name: 
     ));
     let three = ExplorationParams::default().check(3).unwrap();
     assert!(matches!(
-        P::build(inner(), three, 1),
+        build(inner(), three, 1),
         Err(PolicyError::PredictorShape { .. })
     ));
-    assert_eq!(P::build(inner(), two, 1).unwrap().name(), name);
+    assert_eq!(build(inner(), two, 1).unwrap().name(), name);
 }
