@@ -10,7 +10,7 @@ use abp_policy::{InfoGainActionParams, InfoGainActions};
 use rand::RngExt;
 
 use super::setup::{CALIB_KEY, ENV_KEY, OBJECT_KEY, Setup, TestEnv, dataset_dir, prepare};
-use super::trials::{build, info_params};
+use super::trials::{build, info_params, predictor_of};
 use super::{ExploreConfig, ExplorePolicy};
 use crate::Result;
 
@@ -34,12 +34,9 @@ fn calibrate(
     theta: f64,
     bins: usize,
 ) -> Result<Calibration> {
-    // The policy's own prediction: the tempered predictor for the tempered policies.
-    let predictor = if policy.is_tempered() {
-        &s.tempered
-    } else {
-        &s.predictor
-    };
+    // The policy's own prediction: the tempered predictor for the tempered
+    // policies, the session predictor for the session policies.
+    let predictor = predictor_of(s, policy)?;
     let mut scorer = InfoGainActions::new(
         &s.belief_space,
         predictor.clone(),

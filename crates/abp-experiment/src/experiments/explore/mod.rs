@@ -40,12 +40,14 @@
 mod calibration;
 mod checks;
 mod run;
+mod session;
 mod setup;
 mod trials;
 
 pub use calibration::{Calibration, calibration};
 pub use run::{ExploreManifest, ExploreOutcome, ExploreRun, ExploreSetup, claim_explore_output};
 pub(crate) use run::{explore_run, manifest};
+pub use session::SessionSummary;
 pub use setup::PerAction;
 pub use trials::ExploreRow;
 
@@ -109,6 +111,15 @@ pub enum ExplorePolicy {
     /// [`Self::InfoGainReliable`] whose trusted choice is the uniform draw among
     /// the `k` best untaken actions (`k` as `InfoGainRobust`).
     InfoGainReliableRobust,
+    /// Greedy expected entropy whose predictor rows are the pseudo-labelled
+    /// contacts of the session's adaptation trials (`split: Session` only;
+    /// see [`ExploreSplit::Session`]).
+    InfoGainSession,
+    /// [`Self::InfoGainSpread`] with the session predictor.
+    InfoGainSessionSpread,
+    /// [`Self::InfoGainRobust`] with the session predictor, `k` by the same
+    /// rule on the pseudo-labelled rows.
+    InfoGainSessionRobust,
 }
 
 /// Which recordings the experiment fits and which it replays.
@@ -120,6 +131,16 @@ pub enum ExploreSplit {
     /// A split check that never reads the test split: fit on the first half of
     /// each class's training recordings (recorded order), replay the second half.
     TrainHalves,
+    /// Session adaptation (issue 12, session 8; an option): fit on the training
+    /// split; the test split's recordings of each (action, class) are divided in
+    /// recorded order into an **adaptation** half (the first) and an
+    /// **evaluation** half (the second). Every policy replays the evaluation
+    /// half only; before the Monte Carlo, adaptation trials replay the
+    /// adaptation half with random exploration without repeats, and their
+    /// contacts, labelled by each trial's decision (never the true class),
+    /// are the predictor rows of the `InfoGainSession*` policies. Uses
+    /// unlabelled test-session recordings, disjoint from the evaluated ones.
+    Session,
 }
 
 impl ExplorePolicy {
@@ -144,6 +165,9 @@ impl ExplorePolicy {
             Self::InfoGainConfirmedRobust => "info-gain-confirmed-robust",
             Self::InfoGainReliable => "info-gain-reliable",
             Self::InfoGainReliableRobust => "info-gain-reliable-robust",
+            Self::InfoGainSession => "info-gain-session",
+            Self::InfoGainSessionSpread => "info-gain-session-spread",
+            Self::InfoGainSessionRobust => "info-gain-session-robust",
         }
     }
 
@@ -170,6 +194,17 @@ impl ExplorePolicy {
                 | Self::InfoGainConfirmedRobust
                 | Self::InfoGainReliable
                 | Self::InfoGainReliableRobust
+                | Self::InfoGainSession
+                | Self::InfoGainSessionSpread
+                | Self::InfoGainSessionRobust
+        )
+    }
+
+    /// Whether the policy's predictor is the session one (`split: Session` only).
+    pub fn is_session(&self) -> bool {
+        matches!(
+            self,
+            Self::InfoGainSession | Self::InfoGainSessionSpread | Self::InfoGainSessionRobust
         )
     }
 
@@ -201,6 +236,9 @@ impl ExplorePolicy {
             Self::InfoGainConfirmedRobust => 16,
             Self::InfoGainReliable => 17,
             Self::InfoGainReliableRobust => 18,
+            Self::InfoGainSession => 19,
+            Self::InfoGainSessionSpread => 20,
+            Self::InfoGainSessionRobust => 21,
         }
     }
 }
@@ -219,7 +257,8 @@ impl ExplorePolicy {
 /// | `calibration_trials` | `1000` | information-gain trials whose predicted and realised entropy reductions are compared | `>= 0` |
 /// | `seed` | `1` | run seed | any `u64` |
 /// | `robust_candidates` | `None` = the rule [`abp_policy::plausibly_best_count`] on the training split | `InfoGainRobust`'s `k` | `>= 1` |
-/// | `split` | `Shipped` | `Shipped` (fit train, replay test) or `TrainHalves` (fit the first half of the training split, replay the second; a check that never reads the test split) | |
+/// | `split` | `Shipped` | `Shipped` (fit train, replay test), `TrainHalves` (fit the first half of the training split, replay the second; a check that never reads the test split) or `Session` (fit train; adapt on the first half of the test split, unlabelled; replay the second) | |
+/// | `adaptation_trials` | `None` = as many as the adaptation half holds recordings | adaptation trials of `split: Session` | `>= 1` |
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExploreConfig {
@@ -246,6 +285,10 @@ pub struct ExploreConfig {
     pub robust_candidates: Option<usize>,
     /// Which recordings are fitted and which replayed.
     pub split: ExploreSplit,
+    /// Adaptation trials of `split: Session` (default: the rule in [`ExploreSplit::Session`]).
+    /// Not written when unset, so manifests of runs without it are unchanged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adaptation_trials: Option<usize>,
 }
 
 impl Default for ExploreConfig {
@@ -273,6 +316,7 @@ impl Default for ExploreConfig {
             seed: 1,
             robust_candidates: None,
             split: ExploreSplit::Shipped,
+            adaptation_trials: None,
         }
     }
 }

@@ -123,6 +123,8 @@ pub struct ExploreSetup {
     pub initial: Vec<usize>,
     /// The cap on contacts per trial.
     pub max_contacts: u32,
+    /// The adaptation phase of `split: Session`.
+    pub session: Option<super::SessionSummary>,
 }
 
 /// A finished run before anything is written: its setup, results and checks.
@@ -165,6 +167,7 @@ pub(crate) fn explore_run(config: &ExploreConfig, datasets_root: &Path) -> Resul
             temperatures: s.temperatures,
             initial: s.initial,
             max_contacts: s.max_contacts,
+            session: s.session.as_ref().map(|x| x.summary),
         },
         rows,
         calibration,

@@ -3,13 +3,14 @@
 
 use std::path::{Path, PathBuf};
 
-use abp_core::{ClassSpace, ContactSet};
+use abp_core::ClassSpace;
 use abp_data::{Dataset, Split};
 use abp_loop::{ActionEnvironment, ActionModel, ActionModelKind, Evidence, LoopError};
 use abp_policy::ContactPredictor;
 use rand::RngExt;
 use rand_pcg::Pcg64Mcg;
 
+use super::session::{Adaptation, SessionPredictor, adapt, halves};
 use super::{ExploreConfig, ExploreSplit};
 use crate::source::DatasetSource;
 use crate::{ExperimentError, Result};
@@ -56,6 +57,8 @@ pub(super) struct Setup {
     pub(super) blocked_candidates: usize,
     pub(super) initial: Vec<usize>,
     pub(super) max_contacts: u32,
+    /// The session predictor (`split: Session` only).
+    pub(super) session: Option<SessionPredictor>,
 }
 
 pub(super) fn invalid(field: &'static str, reason: impl Into<String>) -> ExperimentError {
@@ -81,7 +84,7 @@ pub(super) fn dataset_dir(source: &DatasetSource, datasets_root: &Path) -> Resul
     }
 }
 
-fn argmax(row: &[f64]) -> usize {
+pub(super) fn argmax(row: &[f64]) -> usize {
     (0..row.len())
         .max_by(|&a, &b| row[a].total_cmp(&row[b]).then(b.cmp(&a)))
         .unwrap_or(0)
@@ -91,9 +94,14 @@ pub(super) fn prepare(config: &ExploreConfig, dir: &Path) -> Result<Setup> {
     config.model.check()?;
     let dataset = Dataset::read(dir)?;
     let space = dataset.space.clone();
-    let dataset = match config.split {
-        ExploreSplit::Shipped => dataset,
-        ExploreSplit::TrainHalves => train_halves(&space, &dataset)?,
+    let (dataset, adaptation) = match config.split {
+        ExploreSplit::Shipped => (dataset, None),
+        ExploreSplit::TrainHalves => (train_halves(&space, &dataset)?, None),
+        ExploreSplit::Session => {
+            let [adaptation, evaluation] = halves(&space, &dataset.test)?;
+            let evaluated = Dataset::new(dataset.manifest.clone(), dataset.train, evaluation)?;
+            (evaluated, Some(adaptation))
+        }
     };
     let axis = abp_loop::action_axis(&space)?.clone();
     let missing = dataset.missing_classes(Split::Test);
@@ -122,6 +130,17 @@ pub(super) fn prepare(config: &ExploreConfig, dir: &Path) -> Result<Setup> {
         if config.policies[..k].contains(p) {
             return Err(invalid("policies", format!("names {} twice", p.name())));
         }
+    }
+    if let Some(p) = config.policies.iter().find(|p| p.is_session())
+        && config.split != ExploreSplit::Session
+    {
+        return Err(invalid(
+            "policies",
+            format!(
+                "{} needs split: Session (its predictor is learnt from the session's adaptation half)",
+                p.name()
+            ),
+        ));
     }
     if config.trials == 0 {
         return Err(invalid("trials", "must be at least 1"));
@@ -202,6 +221,35 @@ pub(super) fn prepare(config: &ExploreConfig, dir: &Path) -> Result<Setup> {
         test_hits[a].1 += 1;
         test_hits[a].0 += usize::from(argmax(test.row(t)) == i);
     }
+    let session = match &adaptation {
+        Some(set) => {
+            let by_class = set.indices_by_class(&space);
+            let missing: Vec<usize> = (0..by_class.len())
+                .filter(|&c| by_class[c].is_empty())
+                .collect();
+            if let Some(&first) = missing.first() {
+                return Err(ExperimentError::MissingClasses {
+                    dataset: dir.to_path_buf(),
+                    split: "test (adaptation half)",
+                    count: missing.len(),
+                    example: dataset.describe_class(abp_core::JointClass(first)),
+                });
+            }
+            Some(adapt(
+                config,
+                &Adaptation {
+                    space: &space,
+                    model: &model,
+                    set,
+                    train: &dataset.train,
+                    train_rows: &rows,
+                    initial: &initial,
+                    max_contacts,
+                },
+            )?)
+        }
+        None => None,
+    };
     let frac = |(h, n): (usize, usize)| if n == 0 { 0.0 } else { h as f64 / n as f64 };
     let per_action: Vec<PerAction> = (0..n_act)
         .map(|a| PerAction {
@@ -237,6 +285,7 @@ pub(super) fn prepare(config: &ExploreConfig, dir: &Path) -> Result<Setup> {
         best_fixed,
         initial,
         max_contacts,
+        session,
     })
 }
 
@@ -270,18 +319,7 @@ fn blocked_hits(
 /// class's training contacts (in recorded order, `rank < n / 2`) is the
 /// training split, the rest is replayed as the test split.
 fn train_halves(space: &ClassSpace, dataset: &Dataset) -> Result<Dataset> {
-    let train = &dataset.train;
-    let mut halves = [0, 1].map(|_| ContactSet::empty(train.samples(), train.channels()));
-    let mut half = vec![0usize; train.len()];
-    for list in train.indices_by_class(space) {
-        for (rank, &t) in list.iter().enumerate() {
-            half[t] = usize::from(2 * rank >= list.len());
-        }
-    }
-    for (t, (contact, class)) in train.iter().enumerate() {
-        halves[half[t]].push(contact, class)?;
-    }
-    let [first, second] = halves;
+    let [first, second] = halves(space, &dataset.train)?;
     Ok(Dataset::new(dataset.manifest.clone(), first, second)?)
 }
 

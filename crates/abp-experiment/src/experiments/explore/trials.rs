@@ -4,13 +4,14 @@ use abp_core::{SeedStream, stream_rng};
 use abp_filter::Belief;
 use abp_loop::{ActionDecision, ActionScratch, EpisodeLimits, run_action_episode};
 use abp_policy::{
-    ActionPolicy, ExplorationParams, InfoGainActionParams, InfoGainActions, InfoGainConfirmed,
-    InfoGainParams, InfoGainReliable, InfoGainRobust, InfoGainSpread, IntrinsicMotivation,
-    IntrinsicParams, IntrinsicProgress, LogLossActions, Objective, RandomExploration,
+    ActionPolicy, ContactPredictor, ExplorationParams, InfoGainActionParams, InfoGainActions,
+    InfoGainConfirmed, InfoGainParams, InfoGainReliable, InfoGainRobust, InfoGainSpread,
+    IntrinsicMotivation, IntrinsicParams, IntrinsicProgress, LogLossActions, Objective,
+    RandomExploration,
 };
 use rand::{Rng, RngExt};
 
-use super::setup::{ENV_KEY, OBJECT_KEY, POLICY_KEY, Setup, TestEnv};
+use super::setup::{ENV_KEY, OBJECT_KEY, POLICY_KEY, Setup, TestEnv, invalid};
 use super::{ExploreConfig, ExplorePolicy};
 use crate::{MeanSe, Result};
 
@@ -64,13 +65,24 @@ pub(super) fn info_params(n_id: usize) -> InfoGainParams {
     }
 }
 
+/// The predictor policy `p` ranks by: the tempered one, the session one, else the held-out training rows.
+pub(super) fn predictor_of(s: &Setup, p: ExplorePolicy) -> Result<&ContactPredictor> {
+    if p.is_tempered() {
+        Ok(&s.tempered)
+    } else if p.is_session() {
+        s.session
+            .as_ref()
+            .map(|x| &x.predictor)
+            .ok_or_else(|| invalid("policies", format!("{} needs split: Session", p.name())))
+    } else {
+        Ok(&s.predictor)
+    }
+}
+
 pub(super) fn build(s: &Setup, p: ExplorePolicy, theta: f64) -> Result<Box<dyn ActionPolicy>> {
     let init = || ExplorationParams::new(s.initial.clone()).check(s.n_act);
-    let predictor = if p.is_tempered() {
-        &s.tempered
-    } else {
-        &s.predictor
-    };
+    let predictor = predictor_of(s, p)?;
+    let session_candidates = s.session.as_ref().map_or(1, |x| x.summary.candidates);
     let gain = |initial: Vec<usize>| {
         InfoGainActions::new(
             &s.belief_space,
@@ -85,12 +97,19 @@ pub(super) fn build(s: &Setup, p: ExplorePolicy, theta: f64) -> Result<Box<dyn A
             &IntrinsicParams::new(s.initial.clone(), theta),
         )?),
         ExplorePolicy::IntrinsicProgress => Box::new(IntrinsicProgress::new(init()?, theta)?),
-        ExplorePolicy::InfoGain | ExplorePolicy::InfoGainTempered => {
-            Box::new(gain(s.initial.clone())?)
-        }
-        ExplorePolicy::InfoGainSpread | ExplorePolicy::InfoGainTemperedSpread => {
+        ExplorePolicy::InfoGain
+        | ExplorePolicy::InfoGainTempered
+        | ExplorePolicy::InfoGainSession => Box::new(gain(s.initial.clone())?),
+        ExplorePolicy::InfoGainSpread
+        | ExplorePolicy::InfoGainTemperedSpread
+        | ExplorePolicy::InfoGainSessionSpread => {
             Box::new(InfoGainSpread::new(gain(Vec::new())?, init()?)?)
         }
+        ExplorePolicy::InfoGainSessionRobust => Box::new(InfoGainRobust::new(
+            gain(Vec::new())?,
+            init()?,
+            session_candidates,
+        )?),
         ExplorePolicy::InfoGainRobust | ExplorePolicy::InfoGainTemperedRobust => Box::new(
             InfoGainRobust::new(gain(Vec::new())?, init()?, s.candidates)?,
         ),

@@ -30,6 +30,9 @@ fn colour(p: ExplorePolicy) -> RGBColor {
         ExplorePolicy::InfoGainConfirmedRobust => RGBColor(34, 139, 34),
         ExplorePolicy::InfoGainReliable => RGBColor(199, 21, 133),
         ExplorePolicy::InfoGainReliableRobust => RGBColor(184, 134, 11),
+        ExplorePolicy::InfoGainSession => RGBColor(65, 105, 225),
+        ExplorePolicy::InfoGainSessionSpread => RGBColor(138, 43, 226),
+        ExplorePolicy::InfoGainSessionRobust => RGBColor(210, 105, 30),
     }
 }
 

@@ -50,6 +50,8 @@ pub(crate) fn write_palpation(
                 ExploreSplit::Shipped => "fitted on the training split, the test split replayed",
                 ExploreSplit::TrainHalves =>
                     "split check without the test split: fitted on the first half of each class's training recordings, the second half replayed",
+                ExploreSplit::Session =>
+                    "session adaptation: fitted on the training split; the first half of each class's test recordings (in recorded order) replayed unlabelled by adaptation trials, the second half replayed by every policy",
             },
             config.trials,
             s.initial
@@ -119,6 +121,24 @@ pub(crate) fn write_palpation(
              at the trial's start), its predictive probability the mixture of the model's and the \
              no-information one; the posterior is integrated on 128 equal cells.",
         );
+    }
+    if let Some(a) = &s.session {
+        report.paragraph(&format!(
+            "Session adaptation: {} adaptation trials (random exploration without repeats to the \
+             highest threshold) on the {} recordings of the adaptation half; {} reached the threshold \
+             and label their contacts with their decision ({} of them wrongly, {:.2} %; the true class \
+             counts errors only), giving {} predictor rows (distinct recording and label); {} (action, \
+             class) pairs without a labelled contact keep their held-out training rows; \
+             info-gain-session-robust draws among the {} best.",
+            a.trials,
+            a.recordings,
+            a.labelled,
+            a.mislabelled,
+            100.0 * a.mislabelled as f64 / a.labelled.max(1) as f64,
+            a.rows,
+            a.fallback_pairs,
+            a.candidates
+        ));
     }
     report.heading("Summary");
     let header: Vec<String> = ["policy", "theta", "mean contacts", "error", "capped"]
