@@ -33,6 +33,11 @@
 //!   `InfoGainReliableRobust` ([`abp_policy::InfoGainReliable`]: the ranking
 //!   followed with the posterior mean probability that a contact of the trial
 //!   is informative).
+//! - `split: Session` (an option, [`ExploreSplit::Session`]): the test split's
+//!   recordings halved in recorded order; unlabelled adaptation trials on the
+//!   first half label their contacts with their own decisions, the
+//!   `InfoGainSession*` policies rank actions with those rows (module
+//!   `session`), and every policy replays the second half.
 //!
 //! Nothing here depends on one dataset: the action axis's name and unit come
 //! from the manifest, the cap defaults to the number of actions.
@@ -140,6 +145,9 @@ pub enum ExploreSplit {
     /// contacts, labelled by each trial's decision (never the true class),
     /// are the predictor rows of the `InfoGainSession*` policies. Uses
     /// unlabelled test-session recordings, disjoint from the evaluated ones.
+    /// Adaptation trials (`adaptation_trials`, default by rule): as many as
+    /// the adaptation half holds recordings, so that nearly every recording is
+    /// replayed and labelled (a trial takes several contacts).
     Session,
 }
 
