@@ -153,6 +153,37 @@ mod tests {
     }
 
     #[test]
+    fn the_shipped_session_config_adapts_and_checks_the_session_explorer() {
+        let text = include_str!("../../configs/palpation-session.ron");
+        let shipped = ExploreConfig::from_ron(text, Path::new("palpation-session.ron")).unwrap();
+        assert_eq!(shipped.split, ExploreSplit::Session);
+        assert!(
+            shipped
+                .policies
+                .contains(&ExplorePolicy::InfoGainSessionRobust)
+        );
+        let config = ExploreConfig {
+            trials: 60,
+            calibration_trials: 10,
+            theta: vec![0.5, 0.999],
+            ..shipped
+        };
+        let tmp = tempfile::tempdir().unwrap();
+        let o = run_explore_in(&config, &root(), tmp.path()).unwrap();
+        assert_eq!(o.rows.len(), config.policies.len() * 2);
+        assert_eq!(
+            o.checks
+                .iter()
+                .filter(|c| c.name.starts_with("info-gain-session-robust"))
+                .count(),
+            2
+        );
+        let report = std::fs::read_to_string(tmp.path().join("report.html")).unwrap();
+        assert!(report.contains("session adaptation: fitted on the training split"));
+        assert!(report.contains("adaptation trials (random exploration without repeats"));
+    }
+
+    #[test]
     fn a_rerun_into_its_own_folder_is_accepted_and_another_run_is_refused() {
         let config = ExploreConfig {
             trials: 40,
