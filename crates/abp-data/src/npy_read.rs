@@ -173,11 +173,16 @@ impl OpenNpy {
 
     /// Reads all elements as `f64` (float files only).
     pub(crate) fn read_f64(self) -> Result<Vec<f64>> {
+        self.read_f64_with(|_| {})
+    }
+
+    /// [`OpenNpy::read_f64`], handing each converted block to `inspect`.
+    fn read_f64_with(self, inspect: impl FnMut(&[f64])) -> Result<Vec<f64>> {
         match self.elem {
-            Elem::F64 => self.collect(|b: [u8; 8], big| {
+            Elem::F64 => self.collect(inspect, |b: [u8; 8], big| {
                 f64::from_bits(word(u64::from_le_bytes(b), u64::from_be_bytes(b), big))
             }),
-            Elem::F32 => self.collect(|b: [u8; 4], big| {
+            Elem::F32 => self.collect(inspect, |b: [u8; 4], big| {
                 f64::from(f32::from_bits(word(
                     u32::from_le_bytes(b),
                     u32::from_be_bytes(b),
@@ -188,22 +193,42 @@ impl OpenNpy {
         }
     }
 
+    /// Reads all elements as `f64` (float files only) and whether every one is finite,
+    /// checked block by block while each block is still in cache (no second pass).
+    pub(crate) fn read_f64_finite(self) -> Result<(Vec<f64>, bool)> {
+        let mut finite = true;
+        let values = self.read_f64_with(|block| {
+            finite &= block.iter().fold(true, |ok, v| ok & v.is_finite());
+        })?;
+        Ok((values, finite))
+    }
+
     /// Reads all elements as `i64` (integer files only).
     pub(crate) fn read_i64(self) -> Result<Vec<i64>> {
         match self.elem {
-            Elem::I64 => self
-                .collect(|b: [u8; 8], big| word(i64::from_le_bytes(b), i64::from_be_bytes(b), big)),
-            Elem::I32 => self.collect(|b: [u8; 4], big| {
-                i64::from(word(i32::from_le_bytes(b), i32::from_be_bytes(b), big))
-            }),
+            Elem::I64 => self.collect(
+                |_| {},
+                |b: [u8; 8], big| word(i64::from_le_bytes(b), i64::from_be_bytes(b), big),
+            ),
+            Elem::I32 => self.collect(
+                |_| {},
+                |b: [u8; 4], big| {
+                    i64::from(word(i32::from_le_bytes(b), i32::from_be_bytes(b), big))
+                },
+            ),
             Elem::F32 | Elem::F64 => unreachable_kind(&self.file, "integer"),
         }
     }
 
     /// Reads the data section in blocks of bytes and converts each element with `conv`
-    /// (given the element's bytes and whether the file is big-endian). The size was
-    /// checked at open time, so the file holds exactly `count()` elements.
-    fn collect<const W: usize, U>(self, conv: impl Fn([u8; W], bool) -> U) -> Result<Vec<U>> {
+    /// (given the element's bytes and whether the file is big-endian), then hands the
+    /// converted block to `inspect`. The size was checked at open time, so the file
+    /// holds exactly `count()` elements.
+    fn collect<const W: usize, U>(
+        self,
+        mut inspect: impl FnMut(&[U]),
+        conv: impl Fn([u8; W], bool) -> U,
+    ) -> Result<Vec<U>> {
         /// Bytes read per block: large enough to amortise the call, small enough for L2.
         const BLOCK: usize = 1 << 16;
         let n = self.count();
@@ -229,11 +254,13 @@ impl OpenNpy {
             reader
                 .read_exact(bytes)
                 .map_err(|e| DataError::io(&file, "read data of", e))?;
+            let from = out.len();
             out.extend(bytes.chunks_exact(W).map(|c| {
                 let mut b = [0u8; W];
                 b.copy_from_slice(c);
                 conv(b, big_endian)
             }));
+            inspect(&out[from..]);
             left -= take;
         }
         Ok(out)

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use abp_core::ContactSet;
 use abp_data::{Dataset, Split, TapDtype};
-use abp_model::{HistogramModel, HistogramParams};
+use abp_model::{HistogramModel, HistogramParams, ValidHistogramParams};
 use abp_sim::{Recipe, ReplayIndex};
 
 use crate::likelihood_table::LikelihoodTable;
@@ -74,28 +74,49 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
     };
     let params = model.check()?;
     // The checksum reads the files a second time, on a thread of its own, while the
-    // splits are read and converted (errors in the order of a sequential run).
-    let (dataset, checksum) = std::thread::scope(|scope| {
+    // splits are read, the model is trained and the table is computed (it fills the
+    // core the single-threaded steps leave idle). Errors come in the order of a
+    // sequential run: the read's, then the checksum's, then the later steps'.
+    let (prepared, checksum) = std::thread::scope(|scope| -> Result<_> {
         let checksum = scope.spawn(|| abp_data::checksum(dir));
-        let dataset = Dataset::read(dir);
+        let dataset = Dataset::read(dir)?;
+        mark("read dataset (checksum on its own thread)");
+        let missing = dataset.missing_classes(Split::Test);
+        if let Some(first) = missing.first() {
+            return Err(ExperimentError::MissingClasses {
+                dataset: dir.to_path_buf(),
+                split: "test",
+                count: missing.len(),
+                example: dataset.describe_class(*first),
+            });
+        }
+        let prepared = train_and_tabulate(dataset, &params, &mut mark);
         let checksum = checksum
             .join()
-            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        (dataset, checksum)
-    });
-    let dataset = dataset?;
-    mark("read dataset + checksum");
-    let missing = dataset.missing_classes(Split::Test);
-    if let Some(first) = missing.first() {
-        return Err(ExperimentError::MissingClasses {
-            dataset: dir.to_path_buf(),
-            split: "test",
-            count: missing.len(),
-            example: dataset.describe_class(*first),
-        });
-    }
-    let checksum = checksum?;
-    let model = HistogramModel::train(&dataset.space, &dataset.train, &params)?;
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))?;
+        mark("dataset checksum (waited for)");
+        Ok((prepared?, checksum))
+    })?;
+    let (train, model, setup) = prepared;
+    Ok(Prepared {
+        dir: dir.to_path_buf(),
+        train,
+        checksum,
+        model,
+        setup,
+        seconds: start.elapsed().as_secs_f64(),
+        phases,
+    })
+}
+
+/// Trains the model on the training split and builds the replay state over the test
+/// split (its likelihood table and index), timing each step with `mark`.
+fn train_and_tabulate(
+    dataset: Dataset,
+    params: &ValidHistogramParams,
+    mark: &mut impl FnMut(&'static str),
+) -> Result<(ContactSet, HistogramModel, ReplaySetup)> {
+    let model = HistogramModel::train(&dataset.space, &dataset.train, params)?;
     mark("train model");
     // The likelihood matrix and its exponentiated table in one fused pass.
     let table = LikelihoodTable::from_model(&model, &dataset.test)?;
@@ -111,15 +132,7 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
         predictor: None,
     };
     mark("replay index");
-    Ok(Prepared {
-        dir: dir.to_path_buf(),
-        train,
-        checksum,
-        model,
-        setup,
-        seconds: start.elapsed().as_secs_f64(),
-        phases,
-    })
+    Ok((train, model, setup))
 }
 
 #[cfg(test)]

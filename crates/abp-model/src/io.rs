@@ -19,6 +19,7 @@ use std::path::Path;
 use abp_core::ClassSpace;
 use serde::{Deserialize, Serialize};
 
+use crate::aligned::LineAligned;
 use crate::binning::Binning;
 use crate::{HistogramModel, HistogramParams, ModelError, Result};
 
@@ -71,7 +72,7 @@ impl HistogramModel {
             .lower()
             .iter()
             .chain(self.binning.upper())
-            .chain(&self.log_table);
+            .chain(self.log_table.iter());
         for v in all {
             bytes.extend_from_slice(&v.to_le_bytes());
         }
@@ -228,7 +229,7 @@ fn decode(path: &Path, bytes: &[u8]) -> Result<HistogramModel> {
         samples: header.samples,
         channels: k,
         binning: Binning::new(bins, lower, upper),
-        log_table,
+        log_table: LineAligned::from_slice(&log_table),
     })
 }
 

@@ -13,6 +13,7 @@
 
 use pulp::{Arch, Simd, WithSimd};
 
+use crate::aligned::{ALIGN_PAD, line_aligned_mut};
 use crate::binning::Binning;
 
 /// Bins counted per pass over a channel's samples (stack buffer, no allocation).
@@ -131,7 +132,8 @@ pub(crate) struct SparseBlock {
     by_weight: Vec<f64>,
     /// The table rows that some contact of the block occupies, ascending.
     touched: Vec<usize>,
-    /// Class-block accumulators, `[contacts, block width]`.
+    /// Class-block accumulators, `[contacts, block width]`, from a cache line on
+    /// ([`line_aligned_mut`]).
     acc: Vec<f64>,
 }
 
@@ -210,7 +212,7 @@ impl WithSimd for BlockRows<'_> {
         block.index_by_row(width);
         let lanes = S::F64_LANES;
         let wide = BLOCK_VECTORS * lanes;
-        block.acc.resize(contacts * wide, 0.0);
+        block.acc.resize(contacts * wide + ALIGN_PAD, 0.0);
         let mut cb = 0;
         while cb + wide <= n {
             class_block::<S, BLOCK_VECTORS>(simd, table, block, n, cb, out);
@@ -257,7 +259,7 @@ fn class_block<S: Simd, const V: usize>(
         acc,
         ..
     } = block;
-    let acc = &mut acc[..contacts * width];
+    let acc = line_aligned_mut(acc, contacts * width);
     acc.fill(0.0);
     for &r in touched.iter() {
         let start = r * n + cb;

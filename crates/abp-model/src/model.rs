@@ -4,6 +4,7 @@
 use abp_core::{ClassSpace, JointClass};
 
 use crate::ValidHistogramParams;
+use crate::aligned::LineAligned;
 use crate::binning::Binning;
 
 /// A trained histogram measurement model [P000 Eqs. 1-2].
@@ -19,8 +20,9 @@ pub struct HistogramModel {
     pub(crate) samples: usize,
     pub(crate) channels: usize,
     pub(crate) binning: Binning,
-    /// `log_table[(k * bins + b) * n_classes + n] = log P(b | c_n, k)`.
-    pub(crate) log_table: Vec<f64>,
+    /// `log_table[(k * bins + b) * n_classes + n] = log P(b | c_n, k)`, from a cache
+    /// line on (the kernels load 64-byte segments of its rows).
+    pub(crate) log_table: LineAligned,
 }
 
 impl HistogramModel {

@@ -3,6 +3,7 @@
 
 use abp_core::{ClassSpace, ContactSet, JointClass};
 
+use crate::aligned::LineAligned;
 use crate::binning::Binning;
 use crate::{HistogramModel, ModelError, Result, ValidHistogramParams};
 
@@ -105,7 +106,7 @@ impl HistogramModel {
         // Counts are small integers: tabulate `ln(h + eps)` once per distinct count.
         let max_count = counts.iter().copied().max().unwrap_or(0);
         let log_count: Vec<f64> = (0..=max_count).map(|h| (f64::from(h) + eps).ln()).collect();
-        let mut log_table = vec![0.0; counts.len()];
+        let mut log_table = LineAligned::zeros(counts.len());
         for (n, (block, &lt)) in counts.chunks_exact(width).zip(&log_total).enumerate() {
             for (kb, &h) in block.iter().enumerate() {
                 log_table[kb * n_classes + n] = log_count[h as usize] - lt;
