@@ -433,6 +433,7 @@ pub fn run_sweep<S: Publish>(
         }
     }
     let run_s = start.elapsed().as_secs_f64();
+    let lap = Instant::now();
     let mut manifest = manifest
         .into_inner()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
@@ -440,39 +441,27 @@ pub fn run_sweep<S: Publish>(
         total_s: run_s,
         groups,
     });
+    write_ron(&out.manifest(), &manifest)?;
     phases.push(("Monte Carlo (without saving)", run_s - waited));
     phases.push(("save configuration results (RON, not overlapped)", waited));
-    // The final manifest is written and synced on a thread of its own while the
-    // results are published; the sweep's state (for SOLID: the likelihood table and
-    // the replayed split, ~90 MB) is not needed to publish and is freed on another.
-    // A failed manifest write is reported before a failed publication, as in a
-    // sequential run.
+    phases.push(("final manifest", lap.elapsed().as_secs_f64()));
+    // The sweep's state (for SOLID: the likelihood table and the replayed split,
+    // ~90 MB) is not needed to publish: it is freed on another thread meanwhile.
     let finished = std::thread::scope(|scope| -> Result<_> {
-        let manifest = &manifest;
-        let writing = scope.spawn(|| write_ron(&out.manifest(), manifest));
         scope.spawn(move || drop(sweep));
-        let published = if options.shard.is_some() {
-            Ok(None)
-        } else {
-            done.into_iter()
-                .enumerate()
-                .map(|(i, p)| {
-                    p.ok_or_else(|| ExperimentError::Internal {
-                        what: format!("part {i} ({}) neither run nor resumed", specs[i].file),
-                    })
+        if options.shard.is_some() {
+            return Ok(None);
+        }
+        let parts = done
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| {
+                p.ok_or_else(|| ExperimentError::Internal {
+                    what: format!("part {i} ({}) neither run nor resumed", specs[i].file),
                 })
-                .collect::<Result<Vec<_>>>()
-                .and_then(|parts| S::finalise(&out, manifest, parts, &mut phases).map(Some))
-        };
-        let lap = Instant::now();
-        writing
-            .join()
-            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))?;
-        phases.push((
-            "final manifest (written while publishing)",
-            lap.elapsed().as_secs_f64(),
-        ));
-        published
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Some(S::finalise(&out, &manifest, parts, &mut phases)?))
     })?;
     drop(claim);
     Ok(RunOutput {
