@@ -330,3 +330,34 @@ fn non_regular_files_are_refused_without_opening_them() {
         "{err}"
     );
 }
+
+#[test]
+fn finiteness_is_checked_in_every_block_of_the_conversion() {
+    // 40,000 `f4` values span three 64 KB read blocks; one bad value in the last.
+    for (dtype, width) in [("<f4", 4), ("<f8", 8)] {
+        for bad in [None, Some(f32::NAN), Some(f32::INFINITY)] {
+            let mut values: Vec<f32> = (0..40_000).map(|v| v as f32 * 0.25).collect();
+            if let Some(b) = bad {
+                values[39_001] = b;
+            }
+            let data: Vec<u8> = if width == 4 {
+                values.iter().flat_map(|v| v.to_le_bytes()).collect()
+            } else {
+                values
+                    .iter()
+                    .flat_map(|v| f64::from(*v).to_le_bytes())
+                    .collect()
+            };
+            let dict =
+                format!("{{'descr': '{dtype}', 'fortran_order': False, 'shape': (40000,), }}");
+            let (_dir, path) = write_tmp(&numpy_file(&dict, &data));
+            let (read, finite) = OpenNpy::open(&path, Want::Float)
+                .unwrap()
+                .read_f64_finite()
+                .unwrap();
+            assert_eq!(finite, bad.is_none(), "{dtype} {bad:?}");
+            assert_eq!(read.len(), 40_000);
+            assert_eq!(read[39_000], 9_750.0);
+        }
+    }
+}
