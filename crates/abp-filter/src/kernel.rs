@@ -1,34 +1,72 @@
 //! Allocation-free numeric kernels over belief-sized slices, written in
-//! fixed-width chunks with one accumulator per lane so LLVM can vectorise them.
+//! fixed-width chunks with independent accumulators so LLVM can vectorise them
+//! and the additions do not wait on one another.
 //!
 //! Each kernel is an `#[inline(always)]` body (`*_body`) run through
 //! [`dispatch`], so it is compiled for AVX-512 and AVX2 as well and chosen at
 //! run time; the bodies are also the scalar references of the tests.
+//!
+//! The sums are reassociated for speed (many partial sums, combined at the
+//! end), so they differ from a left-to-right loop in the last bits (relative
+//! ~1e-15 at 1,000 terms); each kernel keeps one fixed order, so its results
+//! do not depend on the instruction set or the thread count.
 
 use crate::exp::exp_nonpos;
 use crate::simd::dispatch;
 
-/// Lanes per chunk (independent accumulators).
-const LANES: usize = 8;
+/// Independent accumulators of [`sum`]: four AVX-512 vectors (eight AVX2
+/// ones), so a 1,000-entry sum is chains of 31 additions instead of 125.
+const LANES: usize = 32;
 
-/// Sum of `xs` (lane-wise partial sums, then a fixed-order reduction).
+/// Locations per block of the marginal kernels: each identity marginal is
+/// summed in this many interleaved partial sums (location `l` goes to partial
+/// `l mod BLOCK`), so a 200-location chain becomes 25 additions long.
+const BLOCK: usize = 8;
+const _: () = assert!(BLOCK == 8, "combine() folds eight partial sums");
+
+/// Sum of `xs`: [`LANES`] partial sums (lane `k` adds the entries `32 c + k`
+/// of the whole chunks), a fixed-order reduction, then the tail.
 pub(crate) fn sum(xs: &[f64]) -> f64 {
-    dispatch(
-        #[inline(always)]
-        || sum_body(xs),
-    )
+    pulp::Arch::new().dispatch(Sum(xs))
 }
 
-#[inline(always)]
+/// [`sum`] on the baseline instruction set: the scalar reference of the tests.
+#[cfg(test)]
 pub(crate) fn sum_body(xs: &[f64]) -> f64 {
-    let (chunks, tail) = xs.as_chunks::<LANES>();
-    let mut acc = [0.0; LANES];
-    for c in chunks {
-        for k in 0..LANES {
-            acc[k] += c[k];
+    use pulp::WithSimd;
+    Sum(xs).with_simd(pulp::Scalar::new())
+}
+
+/// The lane sums of [`sum`] with explicit vectors (the loop and SLP
+/// vectorisers leave an array of accumulators in narrow registers): four
+/// AVX-512 vectors, eight AVX2 ones or 32 scalars hold the same 32 lane sums,
+/// so every instruction set adds in one order and gives the same bits.
+struct Sum<'a>(&'a [f64]);
+
+impl pulp::WithSimd for Sum<'_> {
+    type Output = f64;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) -> f64 {
+        let (chunks, tail) = self.0.as_chunks::<LANES>();
+        let mut lanes = [0.0; LANES];
+        let (acc, _) = S::as_mut_simd_f64s(&mut lanes);
+        for c in chunks {
+            let (v, _) = S::as_simd_f64s(c);
+            for (a, &x) in acc.iter_mut().zip(v) {
+                *a = simd.add_f64s(*a, x);
+            }
         }
+        // Fold the 32 lanes pairwise (16, 8, 4, 2, 1 apart), then add the tail in order.
+        let mut width = LANES / 2;
+        while width > 0 {
+            for k in 0..width {
+                lanes[k] += lanes[k + width];
+            }
+            width /= 2;
+        }
+        lanes[0] + tail.iter().sum::<f64>()
     }
-    reduce(acc) + tail.iter().sum::<f64>()
 }
 
 /// Multiplies every entry of `xs` by `factor`.
@@ -48,30 +86,41 @@ pub(crate) fn scale_body(xs: &mut [f64], factor: f64) {
 
 /// Index and value of the largest entry; ties go to the lowest index.
 /// `(0, -inf)` for an empty slice; NaN entries are never chosen.
+///
+/// The maximum in eight lanes (order-free: `max` is exact), then the first
+/// entry equal to it: two branch-free passes instead of one compare-and-branch
+/// per entry.
 #[inline(always)]
 pub(crate) fn argmax(xs: &[f64]) -> (usize, f64) {
-    let mut best = (0, f64::NEG_INFINITY);
-    for (i, &x) in xs.iter().enumerate() {
-        if x > best.1 {
-            best = (i, x);
+    let (chunks, tail) = xs.as_chunks::<8>();
+    let mut high = [f64::NEG_INFINITY; 8];
+    for c in chunks {
+        for k in 0..8 {
+            high[k] = if c[k] > high[k] { c[k] } else { high[k] };
         }
     }
-    best
+    let max = tail
+        .iter()
+        .chain(&high)
+        .fold(f64::NEG_INFINITY, |m, &v| if v > m { v } else { m });
+    match xs.iter().position(|&x| x == max) {
+        Some(i) if max > f64::NEG_INFINITY => (i, max),
+        _ => (0, f64::NEG_INFINITY),
+    }
 }
 
-/// `out[n] = prior[n] * lik[n]`; returns the sum of `out`. All slices have one length.
-///
-/// The total is summed lane by lane in the order of [`sum`], so it is
-/// bit-identical to `sum(out)` afterwards.
+/// `out[n] = prior[n] * lik[n]`; returns the sum of `out` (by [`sum`]). All
+/// slices have one length.
 pub(crate) fn weigh_linear(prior: &[f64], lik: &[f64], out: &mut [f64]) -> f64 {
     dispatch(
         #[inline(always)]
-        || weigh_sum(prior, lik, out, |l| l),
-    )
+        || weigh(prior, lik, out, |l| l),
+    );
+    sum(out)
 }
 
 /// `out[n] = prior[n] * lik[n]` with a single-precision row; returns the sum of
-/// `out` (bit-identical to `sum(out)` afterwards).
+/// `out` (by [`sum`]).
 ///
 /// The row usually comes from a table larger than the cache (a replayed
 /// contact), so one entry of each of its 64-byte lines is loaded first: all its
@@ -82,9 +131,10 @@ pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f
         #[inline(always)]
         || {
             touch_lines(lik);
-            weigh_sum(prior, lik, out, f64::from)
+            weigh(prior, lik, out, f64::from);
         },
-    )
+    );
+    sum(out)
 }
 
 /// Loads one entry per 64-byte line of `xs` (a software prefetch in safe code:
@@ -98,26 +148,18 @@ fn touch_lines(xs: &[f32]) {
     std::hint::black_box(any);
 }
 
-/// The multiply-and-sum of [`weigh_linear`] and [`weigh_linear_f32`]: the
-/// product of [P000 Eq. 3] and its normaliser [P000 Eq. 4].
+/// The product of [P000 Eq. 3] for [`weigh_linear`] and [`weigh_linear_f32`]
+/// (their normaliser [P000 Eq. 4] is [`sum`] of `out` afterwards, in L1).
 ///
-/// Two loops over `out` (which stays in L1): a plain element-wise product, which
-/// the loop vectoriser turns into full-width code (conversions included), then
-/// [`sum_body`]'s lane sums. One fused loop is what LLVM's SLP vectoriser left
-/// scalar.
+/// A plain element-wise loop, which the loop vectoriser turns into full-width
+/// code (conversions included); a loop fused with the sum was left scalar.
 #[inline(always)]
-pub(crate) fn weigh_sum<T: Copy>(
-    prior: &[f64],
-    lik: &[T],
-    out: &mut [f64],
-    wide: impl Fn(T) -> f64,
-) -> f64 {
+pub(crate) fn weigh<T: Copy>(prior: &[f64], lik: &[T], out: &mut [f64], wide: impl Fn(T) -> f64) {
     let n = out.len().min(prior.len()).min(lik.len());
     let (prior, lik, out) = (&prior[..n], &lik[..n], &mut out[..n]);
     for ((o, &p), &l) in out.iter_mut().zip(prior).zip(lik) {
         *o = p * wide(l);
     }
-    sum_body(out)
 }
 
 /// Marginals of a location-major joint belief [P000 Eqs. 5-6] and their MAP
@@ -149,10 +191,11 @@ impl Marginals {
 /// `factor` (the normalisation of [P000 Eq. 3]) and writes both marginals of
 /// the result [P000 Eqs. 5-6] into `m`, in one pass.
 ///
-/// Each marginal entry is summed in the order of the separate loops it replaces
-/// (`P(x_l)`: over `i` within location `l`; `P(w_i)`: over `l` in ascending
-/// order, from 0), so the values are bit-identical to scaling first and
-/// marginalising afterwards. Small `N_id` (1-8) use a register accumulator.
+/// `P(x_l)` is summed over `i` ascending; `P(w_i)` in [`BLOCK`] interleaved
+/// partial sums over the locations (`l mod BLOCK`), combined pairwise, so no
+/// addition chain is longer than `N_loc / BLOCK`. Small `N_id` (1-8) use
+/// register accumulators; the lazy [`identity_sums`] and [`location_sums`]
+/// add in the same orders.
 pub(crate) fn scale_with_marginals(xs: &mut [f64], factor: f64, m: &mut Marginals) {
     dispatch(
         #[inline(always)]
@@ -163,38 +206,64 @@ pub(crate) fn scale_with_marginals(xs: &mut [f64], factor: f64, m: &mut Marginal
 #[inline(always)]
 pub(crate) fn scale_with_marginals_body(xs: &mut [f64], factor: f64, m: &mut Marginals) {
     match m.identity.len() {
-        1 => scale_marg_n::<1>(xs, factor, m),
-        2 => scale_marg_n::<2>(xs, factor, m),
-        3 => scale_marg_n::<3>(xs, factor, m),
-        4 => scale_marg_n::<4>(xs, factor, m),
-        5 => scale_marg_n::<5>(xs, factor, m),
-        6 => scale_marg_n::<6>(xs, factor, m),
-        7 => scale_marg_n::<7>(xs, factor, m),
-        8 => scale_marg_n::<8>(xs, factor, m),
+        1 => scale_marg_n::<1, { BLOCK }>(xs, factor, m),
+        2 => scale_marg_n::<2, { 2 * BLOCK }>(xs, factor, m),
+        3 => scale_marg_n::<3, { 3 * BLOCK }>(xs, factor, m),
+        4 => scale_marg_n::<4, { 4 * BLOCK }>(xs, factor, m),
+        5 => scale_marg_n::<5, { 5 * BLOCK }>(xs, factor, m),
+        6 => scale_marg_n::<6, { 6 * BLOCK }>(xs, factor, m),
+        7 => scale_marg_n::<7, { 7 * BLOCK }>(xs, factor, m),
+        8 => scale_marg_n::<8, { 8 * BLOCK }>(xs, factor, m),
         _ => scale_marg_any(xs, factor, m),
     }
     m.map_identity = argmax(&m.identity).0;
 }
 
+/// [`scale_with_marginals`] for `N` identities, `M = BLOCK * N`: two plain
+/// loops that vectorise (scale and identity partial sums over blocks of
+/// `BLOCK` locations; then the location sums and their argmax).
 #[inline(always)]
-fn scale_marg_n<const N: usize>(xs: &mut [f64], factor: f64, m: &mut Marginals) {
-    let mut id = [0.0; N];
-    let mut best = (0, f64::NEG_INFINITY);
-    let (rows, _) = xs.as_chunks_mut::<N>();
-    for (l, (row, loc)) in rows.iter_mut().zip(m.location.iter_mut()).enumerate() {
-        let mut s = 0.0;
-        for i in 0..N {
-            row[i] *= factor;
-            s += row[i];
-            id[i] += row[i];
-        }
-        *loc = s;
-        if s > best.1 {
-            best = (l, s);
+fn scale_marg_n<const N: usize, const M: usize>(xs: &mut [f64], factor: f64, m: &mut Marginals) {
+    debug_assert_eq!(M, BLOCK * N);
+    // `part[b * N + i]`: the identity-`i` mass of the locations `l = b (mod BLOCK)`.
+    let mut part = [0.0; M];
+    let (blocks, rest) = xs.as_chunks_mut::<M>();
+    for block in blocks {
+        for k in 0..M {
+            block[k] *= factor;
+            part[k] += block[k];
         }
     }
-    m.identity.copy_from_slice(&id);
-    m.map_location = best.0;
+    for (p, x) in part.iter_mut().zip(rest) {
+        *x *= factor;
+        *p += *x;
+    }
+    m.identity.copy_from_slice(&combine::<N, M>(&part));
+    location_rows::<N>(xs, &mut m.location);
+    m.map_location = argmax(&m.location).0;
+}
+
+/// `out[l] = sum_i rows[l * N + i]`, each over `i` ascending from 0 [P000 Eq. 5].
+#[inline(always)]
+fn location_rows<const N: usize>(xs: &[f64], out: &mut [f64]) {
+    for (o, row) in out.iter_mut().zip(xs.as_chunks::<N>().0) {
+        let mut s = 0.0;
+        for &p in row {
+            s += p;
+        }
+        *o = s;
+    }
+}
+
+/// `sum_b part[b * N + i]` for each `i`, pairwise in a fixed order.
+#[inline(always)]
+fn combine<const N: usize, const M: usize>(part: &[f64; M]) -> [f64; N] {
+    let mut out = [0.0; N];
+    for i in 0..N {
+        let p = |b: usize| part[b * N + i];
+        out[i] = ((p(0) + p(4)) + (p(1) + p(5))) + ((p(2) + p(6)) + (p(3) + p(7)));
+    }
+    out
 }
 
 #[inline(always)]
@@ -222,21 +291,21 @@ fn scale_marg_any(xs: &mut [f64], factor: f64, m: &mut Marginals) {
 }
 
 /// `out[i] = sum_l xs[l * N_id + i]` with `N_id = out.len()`: the identity
-/// marginal [P000 Eq. 6] of a location-major belief, each entry summed over `l`
-/// ascending from 0 (the order of [`scale_with_marginals`]). Small `N_id` (1-8)
-/// use a register accumulator.
+/// marginal [P000 Eq. 6] of a location-major belief, for small `N_id` (1-8) in
+/// the interleaved order of [`scale_with_marginals`] (bit-identical to it),
+/// above that over `l` ascending, as [`scale_with_marginals`] does there.
 pub(crate) fn identity_sums(xs: &[f64], out: &mut [f64]) {
     dispatch(
         #[inline(always)]
         || match out.len() {
-            1 => identity_sums_n::<1>(xs, out),
-            2 => identity_sums_n::<2>(xs, out),
-            3 => identity_sums_n::<3>(xs, out),
-            4 => identity_sums_n::<4>(xs, out),
-            5 => identity_sums_n::<5>(xs, out),
-            6 => identity_sums_n::<6>(xs, out),
-            7 => identity_sums_n::<7>(xs, out),
-            8 => identity_sums_n::<8>(xs, out),
+            1 => identity_sums_n::<1, { BLOCK }>(xs, out),
+            2 => identity_sums_n::<2, { 2 * BLOCK }>(xs, out),
+            3 => identity_sums_n::<3, { 3 * BLOCK }>(xs, out),
+            4 => identity_sums_n::<4, { 4 * BLOCK }>(xs, out),
+            5 => identity_sums_n::<5, { 5 * BLOCK }>(xs, out),
+            6 => identity_sums_n::<6, { 6 * BLOCK }>(xs, out),
+            7 => identity_sums_n::<7, { 7 * BLOCK }>(xs, out),
+            8 => identity_sums_n::<8, { 8 * BLOCK }>(xs, out),
             n => {
                 out.fill(0.0);
                 for row in xs.chunks_exact(n) {
@@ -250,14 +319,18 @@ pub(crate) fn identity_sums(xs: &[f64], out: &mut [f64]) {
 }
 
 #[inline(always)]
-fn identity_sums_n<const N: usize>(xs: &[f64], out: &mut [f64]) {
-    let mut id = [0.0; N];
-    for row in xs.as_chunks::<N>().0 {
-        for i in 0..N {
-            id[i] += row[i];
+fn identity_sums_n<const N: usize, const M: usize>(xs: &[f64], out: &mut [f64]) {
+    let mut part = [0.0; M];
+    let (blocks, rest) = xs.as_chunks::<M>();
+    for block in blocks {
+        for k in 0..M {
+            part[k] += block[k];
         }
     }
-    out.copy_from_slice(&id);
+    for (p, &x) in part.iter_mut().zip(rest) {
+        *p += x;
+    }
+    out.copy_from_slice(&combine::<N, M>(&part));
 }
 
 /// `out[l] = sum_i xs[l * N_id + i]` with `N_id = xs.len() / out.len()`, each
@@ -295,12 +368,12 @@ pub(crate) fn range_and_probe(xs: &[f64]) -> (f64, f64, f64) {
 
 #[inline(always)]
 pub(crate) fn range_and_probe_body(xs: &[f64]) -> (f64, f64, f64) {
-    let (chunks, tail) = xs.as_chunks::<LANES>();
-    let mut low = [f64::INFINITY; LANES];
-    let mut high = [f64::NEG_INFINITY; LANES];
-    let mut probe = [0.0; LANES];
+    let (chunks, tail) = xs.as_chunks::<8>();
+    let mut low = [f64::INFINITY; 8];
+    let mut high = [f64::NEG_INFINITY; 8];
+    let mut probe = [0.0; 8];
     for c in chunks {
-        for k in 0..LANES {
+        for k in 0..8 {
             let v = c[k];
             low[k] = if v < low[k] { v } else { low[k] };
             high[k] = if v > high[k] { v } else { high[k] };
@@ -313,7 +386,7 @@ pub(crate) fn range_and_probe_body(xs: &[f64]) -> (f64, f64, f64) {
     let mut max = high
         .into_iter()
         .fold(f64::NEG_INFINITY, |m, v| if v > m { v } else { m });
-    let mut nan = reduce(probe);
+    let mut nan = reduce8(probe);
     for &v in tail {
         min = if v < min { v } else { min };
         max = if v > max { v } else { max };
@@ -329,21 +402,21 @@ pub(crate) fn weigh_log(prior: &[f64], log_lik: &[f64], shift: f64, out: &mut [f
     dispatch(
         #[inline(always)]
         || weigh_log_body(prior, log_lik, shift, out),
-    )
+    );
+    sum(out)
 }
 
 #[inline(always)]
-pub(crate) fn weigh_log_body(prior: &[f64], log_lik: &[f64], shift: f64, out: &mut [f64]) -> f64 {
+pub(crate) fn weigh_log_body(prior: &[f64], log_lik: &[f64], shift: f64, out: &mut [f64]) {
     // A plain element-wise loop (no reduction) so the loop vectoriser takes it.
     for ((o, &p), &l) in out.iter_mut().zip(prior).zip(log_lik) {
         *o = p * exp_nonpos(l - shift);
     }
-    sum_body(out)
 }
 
-/// Pairwise reduction of lane sums in a fixed order.
+/// Pairwise reduction of eight partial sums in a fixed order.
 #[inline(always)]
-fn reduce(acc: [f64; LANES]) -> f64 {
+fn reduce8(acc: [f64; 8]) -> f64 {
     ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
 }
 

@@ -48,7 +48,11 @@ impl Belief {
         let fill = 1.0 / self.probs.len() as f64;
         let row = c_last * n_id;
         let mut outer = [0usize; MAX_AXES];
-        for (o, dst) in self.scratch.chunks_exact_mut(row).enumerate() {
+        // Consecutive rows often continue one copy (a move along the outer
+        // axes only) or one fill: each run is written once, not row by row.
+        let mut runs = Runs::new(&self.probs, &mut self.scratch, fill);
+        for o in 0..self.n_loc / c_last {
+            let start = o * row;
             // Source flat location of class 0 on the last axis, if the outer axes are inside.
             let mut src = Some(0usize);
             for a in 0..last {
@@ -63,12 +67,11 @@ impl Belief {
             match src {
                 Some(base) if lo < hi => {
                     let first = base + (lo as i128 - i128::from(d[last])) as usize;
-                    dst[..lo * n_id].fill(fill);
-                    dst[lo * n_id..hi * n_id]
-                        .copy_from_slice(&self.probs[first * n_id..(first + hi - lo) * n_id]);
-                    dst[hi * n_id..].fill(fill);
+                    runs.fill(start, lo * n_id);
+                    runs.copy(start + lo * n_id, first * n_id, (hi - lo) * n_id);
+                    runs.fill(start + hi * n_id, row - hi * n_id);
                 }
-                _ => dst.fill(fill),
+                _ => runs.fill(start, row),
             }
             debug_assert_eq!(
                 o * c_last,
@@ -82,8 +85,70 @@ impl Belief {
                 outer[a] = 0;
             }
         }
+        runs.flush();
         let total = kernel::sum(&self.scratch);
         self.commit_scratch(total, false)
+    }
+}
+
+/// Writes the shifted belief into `dst` as maximal runs: copies from `src`
+/// and fills with the uniform value, each merged with the next when they
+/// continue each other. Runs are written in ascending `dst` order and never
+/// overlap, so every entry is written exactly once.
+struct Runs<'a> {
+    src: &'a [f64],
+    dst: &'a mut [f64],
+    value: f64,
+    /// Pending copy: `dst[at..at + len] = src[from..from + len]`.
+    copy: (usize, usize, usize),
+    /// Pending fill: `dst[at..at + len] = value`.
+    fill: (usize, usize),
+}
+
+impl<'a> Runs<'a> {
+    fn new(src: &'a [f64], dst: &'a mut [f64], value: f64) -> Self {
+        Self {
+            src,
+            dst,
+            value,
+            copy: (0, 0, 0),
+            fill: (0, 0),
+        }
+    }
+
+    fn copy(&mut self, at: usize, from: usize, len: usize) {
+        let (a, f, l) = self.copy;
+        if l > 0 && a + l == at && f + l == from {
+            self.copy.2 += len;
+        } else if len > 0 {
+            self.flush_copy();
+            self.copy = (at, from, len);
+        }
+    }
+
+    fn fill(&mut self, at: usize, len: usize) {
+        let (a, l) = self.fill;
+        if l > 0 && a + l == at {
+            self.fill.1 += len;
+        } else if len > 0 {
+            self.flush_fill();
+            self.fill = (at, len);
+        }
+    }
+
+    fn flush_copy(&mut self) {
+        let (at, from, len) = std::mem::take(&mut self.copy);
+        self.dst[at..at + len].copy_from_slice(&self.src[from..from + len]);
+    }
+
+    fn flush_fill(&mut self) {
+        let (at, len) = std::mem::take(&mut self.fill);
+        self.dst[at..at + len].fill(self.value);
+    }
+
+    fn flush(mut self) {
+        self.flush_copy();
+        self.flush_fill();
     }
 }
 
