@@ -1,6 +1,8 @@
 //! Property tests of the dispatched kernels: bit-identical to their
-//! undispatched bodies (baseline x86-64 code) and to naive loops in the
-//! documented summation order, for any length (whole chunks and tails).
+//! undispatched bodies (baseline x86-64 code), for any length (whole chunks
+//! and tails), and within a relative 1e-12 of naive left-to-right loops (the
+//! kernels reassociate their sums into many partial sums, so the last bits
+//! differ from the naive order).
 
 use proptest::prelude::*;
 
@@ -14,21 +16,19 @@ fn entries(max_len: usize) -> impl Strategy<Value = Vec<f64>> {
     )
 }
 
-/// The lane order of `kernel::sum`: lane `k` sums entries `j = k (mod 8)` of
-/// the whole chunks, the lanes reduce pairwise, then the tail adds in order.
+/// Left-to-right sum: the reference the reassociated kernels are compared with.
 fn naive_sum(xs: &[f64]) -> f64 {
-    let whole = xs.len() / 8 * 8;
-    let mut lanes = [0.0; 8];
-    for (j, &x) in xs[..whole].iter().enumerate() {
-        lanes[j % 8] += x;
-    }
-    let head = ((lanes[0] + lanes[4]) + (lanes[1] + lanes[5]))
-        + ((lanes[2] + lanes[6]) + (lanes[3] + lanes[7]));
-    let mut tail = -0.0;
-    for &x in &xs[whole..] {
-        tail += x;
-    }
-    head + tail
+    xs.iter().sum()
+}
+
+/// `a` within a relative 1e-12 of `b` (entries are non-negative, so the sum
+/// of their magnitudes is `b` itself).
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * b.abs()
+}
+
+fn all_close(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(&x, &y)| close(x, y))
 }
 
 fn bits(xs: &[f64]) -> Vec<u64> {
@@ -38,7 +38,7 @@ fn bits(xs: &[f64]) -> Vec<u64> {
 proptest! {
     #[test]
     fn sum_and_scale_match_the_reference(xs in entries(200), factor in 1e-3f64..1e3) {
-        prop_assert_eq!(kernel::sum(&xs).to_bits(), naive_sum(&xs).to_bits());
+        prop_assert!(close(kernel::sum(&xs), naive_sum(&xs)), "{} vs {}", kernel::sum(&xs), naive_sum(&xs));
         prop_assert_eq!(kernel::sum(&xs).to_bits(), kernel::sum_body(&xs).to_bits());
         let (mut a, mut b) = (xs.clone(), xs.clone());
         kernel::scale(&mut a, factor);
@@ -56,13 +56,14 @@ proptest! {
         let mut out = vec![0.0; prior.len()];
         let total = kernel::weigh_linear_f32(&prior, &row, &mut out);
         prop_assert_eq!(bits(&out), bits(&want));
-        prop_assert_eq!(total.to_bits(), naive_sum(&want).to_bits());
+        prop_assert!(close(total, naive_sum(&want)));
         let mut body = vec![0.0; prior.len()];
-        let t = kernel::weigh_sum(&prior, &row, &mut body, f64::from);
+        kernel::weigh(&prior, &row, &mut body, f64::from);
+        let t = kernel::sum_body(&body);
         prop_assert_eq!((t.to_bits(), bits(&body)), (total.to_bits(), bits(&out)));
         let total = kernel::weigh_linear(&prior, &wide, &mut out);
         prop_assert_eq!(bits(&out), bits(&want));
-        prop_assert_eq!(total.to_bits(), naive_sum(&want).to_bits());
+        prop_assert_eq!(total.to_bits(), t.to_bits());
     }
 
     #[test]
@@ -74,7 +75,8 @@ proptest! {
         prop_assert_eq!((r.0.to_bits(), r.1.to_bits(), r.2.to_bits()), (rb.0.to_bits(), rb.1.to_bits(), rb.2.to_bits()));
         let (mut a, mut b) = (vec![0.0; ll.len()], vec![0.0; ll.len()]);
         let ta = kernel::weigh_log(&prior, &ll, 0.0, &mut a);
-        let tb = kernel::weigh_log_body(&prior, &ll, 0.0, &mut b);
+        kernel::weigh_log_body(&prior, &ll, 0.0, &mut b);
+        let tb = kernel::sum_body(&b);
         prop_assert_eq!((ta.to_bits(), bits(&a)), (tb.to_bits(), bits(&b)));
     }
 
@@ -96,22 +98,36 @@ proptest! {
         let mut m = Marginals::new(n_loc, n_id);
         kernel::scale_with_marginals(&mut got, factor, &mut m);
         prop_assert_eq!(bits(&got), bits(&scaled));
+        // The location sums keep the naive order; the identity sums are reassociated.
         prop_assert_eq!(bits(&m.location), bits(&loc));
-        prop_assert_eq!(bits(&m.identity), bits(&id));
+        prop_assert!(all_close(&m.identity, &id), "{:?} vs {:?}", m.identity, id);
         prop_assert_eq!(m.map_location, kernel::argmax(&loc).0);
-        prop_assert_eq!(m.map_identity, kernel::argmax(&id).0);
+        prop_assert_eq!(m.map_identity, kernel::argmax(&m.identity).0);
         let mut body = xs.clone();
         let mut mb = Marginals::new(n_loc, n_id);
         kernel::scale_with_marginals_body(&mut body, factor, &mut mb);
         prop_assert_eq!(&mb, &m);
-        // The lazy marginals of an unscaled belief, in the same order.
+        // The lazy marginals of the scaled belief: the same orders, the same bits.
         let mut lazy_id = vec![0.0; n_id];
         kernel::identity_sums(&scaled, &mut lazy_id);
-        prop_assert_eq!(bits(&lazy_id), bits(&id));
+        prop_assert_eq!(bits(&lazy_id), bits(&m.identity));
         let mut lazy_loc = vec![0.0; n_loc];
         let best = kernel::location_sums(&scaled, &mut lazy_loc);
         prop_assert_eq!(bits(&lazy_loc), bits(&loc));
         prop_assert_eq!(best.0, m.map_location);
+    }
+
+    /// The branch-free argmax is the first maximum of a compare-and-branch loop.
+    #[test]
+    fn argmax_is_the_first_maximum(xs in prop::collection::vec(prop_oneof![Just(0.5), Just(f64::NAN), Just(f64::NEG_INFINITY), 0.0f64..1.0], 0..40)) {
+        let mut best = (0, f64::NEG_INFINITY);
+        for (i, &x) in xs.iter().enumerate() {
+            if x > best.1 {
+                best = (i, x);
+            }
+        }
+        let got = kernel::argmax(&xs);
+        prop_assert_eq!((got.0, got.1.to_bits()), (best.0, best.1.to_bits()));
     }
 }
 

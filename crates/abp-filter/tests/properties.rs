@@ -130,18 +130,25 @@ fn wide_case(rows: usize) -> impl Strategy<Value = (ClassSpace, Vec<Vec<f64>>, V
 
 proptest! {
     /// The marginals and MAP indices computed in the update's normalisation pass
-    /// (fused kernel) equal, bit for bit, the unfused loops over the belief, after
-    /// every kind of update and after shifts (where they are recomputed).
+    /// (fused kernel) equal the unfused loops over the belief, after every kind
+    /// of update and after shifts (where they are recomputed): the location
+    /// marginal bit for bit (same order), the identity marginal within 1e-12
+    /// (summed in interleaved partial sums), the MAP indices exactly the first
+    /// maxima of the filter's own marginals and maxima of the naive ones.
     #[test]
     fn fused_marginals_equal_the_unfused_loops((s, rows, moves) in wide_case(5)) {
         let mut b = Belief::uniform(&s);
         let check = |b: &Belief| -> Result<(), TestCaseError> {
-            let (loc, id, ml, mi) = naive_marginals(b);
+            let (loc, id, ml, _) = naive_marginals(b);
+            let max = |m: &[f64]| m.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             prop_assert_eq!(bits(&b.location_marginal()), bits(&loc));
-            prop_assert_eq!(bits(&b.identity_marginal()), bits(&id));
+            assert_close(&b.identity_marginal(), &id)?;
             prop_assert_eq!(b.map_location(), ml);
-            prop_assert_eq!(b.map_identity(), mi);
+            let own = b.identity_marginal();
+            let first_max = own.iter().position(|&v| v == max(&own)).unwrap();
+            prop_assert_eq!(b.map_identity(), first_max);
+            prop_assert!((id[b.map_identity()] - max(&id)).abs() < TOL);
             Ok(())
         };
         for (k, (row, mv)) in rows.iter().zip(&moves).enumerate() {
@@ -168,7 +175,8 @@ proptest! {
     }
 
     /// The fused multiply-and-sum update gives the belief of multiplying and
-    /// normalising in separate passes (bit for bit).
+    /// normalising in separate passes, within a relative 1e-12 (the normaliser
+    /// is summed in 32 partial sums, not left to right).
     #[test]
     fn fused_update_equals_the_unfused_passes((s, rows, _) in wide_case(3)) {
         let mut b = Belief::uniform(&s);
@@ -177,19 +185,13 @@ proptest! {
             let lik: Vec<f64> = row.iter().map(|v| (v - max).exp()).collect();
             let prior = b.probs().to_vec();
             let product: Vec<f64> = prior.iter().zip(&lik).map(|(p, l)| p * l).collect();
-            // `sum` of the filter: 8 lane sums over whole chunks, a fixed-order reduction, then the tail.
-            let chunks = product.len() / 8 * 8;
-            let mut acc = [0.0; 8];
-            for (k, v) in product[..chunks].iter().enumerate() {
-                acc[k % 8] += v;
-            }
-            let total = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]))
-                + product[chunks..].iter().sum::<f64>();
-            let inv = 1.0 / total;
-            let want: Vec<u64> = product.iter().map(|p| (p * inv).to_bits()).collect();
+            let total: f64 = product.iter().sum();
             let log_marginal = b.update_lik(&lik).unwrap();
-            prop_assert_eq!(b.probs().iter().map(|p| p.to_bits()).collect::<Vec<_>>(), want);
-            prop_assert_eq!(log_marginal.to_bits(), total.ln().to_bits());
+            for (got, p) in b.probs().iter().zip(&product) {
+                let want = p / total;
+                prop_assert!((got - want).abs() <= TOL * want, "{got} vs {want}");
+            }
+            prop_assert!((log_marginal - total.ln()).abs() < TOL);
         }
     }
 
@@ -200,6 +202,30 @@ proptest! {
             b.update_log(row).unwrap();
             assert_normalised(&b)?;
             b.shift(mv).unwrap();
+            assert_normalised(&b)?;
+        }
+    }
+
+    /// At the paper's task size (20 x 10 locations, 5 identities: the chunked
+    /// and blocked kernel paths, not only their tails) a long run of checked
+    /// updates and shifts keeps the belief finite and normalised within 1e-12,
+    /// and its marginals within 1e-12 of the naive sums.
+    #[test]
+    fn paper_sized_beliefs_stay_normalised(
+        rows in prop::collection::vec(prop::collection::vec(-12.0f64..0.0, 1000), 8),
+        moves in prop::collection::vec((-3i64..=3, -3i64..=3), 40),
+    ) {
+        let s = space(&[20, 10], 5);
+        let flat: Vec<f64> = rows.iter().flatten().map(|v| v.exp()).collect();
+        let table = LikelihoodRows::new(1000, flat).unwrap();
+        let mut b = Belief::uniform(&s);
+        for (t, &(dx, dy)) in moves.iter().enumerate() {
+            b.update_checked(table.row(t % table.rows()).unwrap()).unwrap();
+            assert_normalised(&b)?;
+            let (loc, id, _, _) = naive_marginals(&b);
+            assert_close(&b.location_marginal(), &loc)?;
+            assert_close(&b.identity_marginal(), &id)?;
+            b.shift(&ClassMove::new(&[dx, dy]).unwrap()).unwrap();
             assert_normalised(&b)?;
         }
     }
