@@ -4,10 +4,12 @@
 //! loops of [`crate::kernel`] would run two `f64` at a time. [`dispatch`] runs a
 //! kernel inside `pulp::Arch::dispatch`, which compiles the (always inlined)
 //! body once per instruction set (AVX-512, AVX2, baseline) and picks one at run
-//! time, so LLVM vectorises the same loops 8 or 4 wide. The kernels keep one
-//! summation order and Rust never reassociates floating-point operations nor
-//! contracts them into FMA, so every instruction set gives bit-identical
-//! results (tested against the undispatched bodies in `tests/kernels.rs`).
+//! time, so LLVM vectorises the same loops 8 or 4 wide ([`crate::kernel`]'s
+//! 32-lane sum uses pulp's vector types directly, through the same dispatch).
+//! Each kernel keeps one summation order and Rust never reassociates
+//! floating-point operations nor contracts them into FMA, so every instruction
+//! set gives bit-identical results (tested against the undispatched bodies in
+//! `kernel_props.rs`).
 
 /// Runs `kernel` compiled for the best instruction set of this CPU.
 #[inline(always)]
