@@ -48,6 +48,12 @@ impl pulp::WithSimd for Sum<'_> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, simd: S) -> f64 {
+        const {
+            assert!(
+                LANES.is_multiple_of(S::F64_LANES),
+                "whole vectors per chunk"
+            )
+        };
         let (chunks, tail) = self.0.as_chunks::<LANES>();
         let mut lanes = [0.0; LANES];
         let (acc, _) = S::as_mut_simd_f64s(&mut lanes);
