@@ -81,15 +81,7 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
         let checksum = scope.spawn(|| abp_data::checksum(dir));
         let dataset = Dataset::read(dir)?;
         mark("read dataset (checksum on its own thread)");
-        let missing = dataset.missing_classes(Split::Test);
-        if let Some(first) = missing.first() {
-            return Err(ExperimentError::MissingClasses {
-                dataset: dir.to_path_buf(),
-                split: "test",
-                count: missing.len(),
-                example: dataset.describe_class(*first),
-            });
-        }
+        require_test_classes(&dataset, dir)?;
         let prepared = train_and_tabulate(dataset, &params, &mut mark);
         let checksum = checksum
             .join()
@@ -133,6 +125,21 @@ fn train_and_tabulate(
     };
     mark("replay index");
     Ok((train, model, setup))
+}
+
+/// Errors naming the first class of `dataset` (read from `dir`) that has no test
+/// contact: a replayed trial of that class would have nothing to draw.
+pub(crate) fn require_test_classes(dataset: &Dataset, dir: &Path) -> Result<()> {
+    let missing = dataset.missing_classes(Split::Test);
+    match missing.first() {
+        Some(first) => Err(ExperimentError::MissingClasses {
+            dataset: dir.to_path_buf(),
+            split: "test",
+            count: missing.len(),
+            example: dataset.describe_class(*first),
+        }),
+        None => Ok(()),
+    }
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use abp_core::ClassSpace;
-use abp_data::{Dataset, Split};
+use abp_data::Dataset;
 use abp_loop::{ActionEnvironment, ActionModel, ActionModelKind, Evidence, LoopError};
 use abp_policy::ContactPredictor;
 use rand::RngExt;
@@ -104,15 +104,7 @@ pub(super) fn prepare(config: &ExploreConfig, dir: &Path) -> Result<Setup> {
         }
     };
     let axis = abp_loop::action_axis(&space)?.clone();
-    let missing = dataset.missing_classes(Split::Test);
-    if let Some(first) = missing.first() {
-        return Err(ExperimentError::MissingClasses {
-            dataset: dir.to_path_buf(),
-            split: "test",
-            count: missing.len(),
-            example: dataset.describe_class(*first),
-        });
-    }
+    crate::prepare::require_test_classes(&dataset, dir)?;
     if config.theta.is_empty() {
         return Err(invalid("theta", "must not be empty"));
     }
