@@ -176,6 +176,27 @@ fn contact_benches(c: &mut Criterion) {
             black_box(belief.map_identity())
         })
     });
+    // The same contact without the MAP identity after the shift, which the bench
+    // above asks for (a second identity-marginal pass) and `abp_loop::run_episode`
+    // does not: update, identity marginal (stop decisions), location marginal (the
+    // policy's move), shift: exactly the loop's filter work per contact.
+    let mut belief = Belief::uniform(&s);
+    let mut flip = false;
+    g.bench_function("loop_contact", |b| {
+        b.iter(|| {
+            if belief
+                .update_checked(table.row(next_row()).unwrap())
+                .is_err()
+            {
+                belief.reset();
+            }
+            belief.identity_marginal_into(&mut id).unwrap();
+            belief.location_marginal_into(&mut loc).unwrap();
+            flip = !flip;
+            belief.shift(if flip { &mv } else { &back }).unwrap();
+            black_box((id[0], loc[0]))
+        })
+    });
     g.finish();
 }
 
