@@ -154,48 +154,37 @@ fn contact_benches(c: &mut Criterion) {
             acc.iter().sum::<f32>() + tail.iter().sum::<f32>()
         })
     });
-    let mut belief = Belief::uniform(&s);
     let mut loc = vec![0.0; s.n_loc()];
     let mut id = vec![0.0; s.n_id()];
     let mv = ClassMove::new(&[1, 0]).unwrap();
     let back = mv.reversed();
-    let mut flip = false;
-    // update + identity marginal + location marginal (policy) + shift: one contact of the loop.
+    // update + identity marginal (stop decisions) + location marginal (the policy's
+    // move) + shift: exactly `abp_loop::run_episode`'s filter work per contact.
+    let mut contact = |belief: &mut Belief, flip: &mut bool| {
+        if belief
+            .update_checked(table.row(next_row()).unwrap())
+            .is_err()
+        {
+            belief.reset();
+        }
+        belief.identity_marginal_into(&mut id).unwrap();
+        belief.location_marginal_into(&mut loc).unwrap();
+        *flip = !*flip;
+        belief.shift(if *flip { &mv } else { &back }).unwrap();
+        (id[0], loc[0])
+    };
+    // The same contact followed by the MAP identity after the shift (a second
+    // identity-marginal pass the loop does not make; the bench of sessions 6-8).
+    let (mut belief, mut flip) = (Belief::uniform(&s), false);
     g.bench_function("update_marginals_shift", |b| {
         b.iter(|| {
-            if belief
-                .update_checked(table.row(next_row()).unwrap())
-                .is_err()
-            {
-                belief.reset();
-            }
-            belief.identity_marginal_into(&mut id).unwrap();
-            belief.location_marginal_into(&mut loc).unwrap();
-            flip = !flip;
-            belief.shift(if flip { &mv } else { &back }).unwrap();
+            contact(&mut belief, &mut flip);
             black_box(belief.map_identity())
         })
     });
-    // The same contact without the MAP identity after the shift, which the bench
-    // above asks for (a second identity-marginal pass) and `abp_loop::run_episode`
-    // does not: update, identity marginal (stop decisions), location marginal (the
-    // policy's move), shift: exactly the loop's filter work per contact.
-    let mut belief = Belief::uniform(&s);
-    let mut flip = false;
+    let (mut belief, mut flip) = (Belief::uniform(&s), false);
     g.bench_function("loop_contact", |b| {
-        b.iter(|| {
-            if belief
-                .update_checked(table.row(next_row()).unwrap())
-                .is_err()
-            {
-                belief.reset();
-            }
-            belief.identity_marginal_into(&mut id).unwrap();
-            belief.location_marginal_into(&mut loc).unwrap();
-            flip = !flip;
-            belief.shift(if flip { &mv } else { &back }).unwrap();
-            black_box((id[0], loc[0]))
-        })
+        b.iter(|| black_box(contact(&mut belief, &mut flip)))
     });
     g.finish();
 }
