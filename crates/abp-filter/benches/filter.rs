@@ -159,8 +159,8 @@ fn contact_benches(c: &mut Criterion) {
     let mv = ClassMove::new(&[1, 0]).unwrap();
     let back = mv.reversed();
     // update + identity marginal (stop decisions) + location marginal (the policy's
-    // move) + shift: exactly `abp_loop::run_episode`'s filter work per contact.
-    let mut contact = |belief: &mut Belief, flip: &mut bool| {
+    // move) + shift: `abp_loop::run_episode`'s filter work per contact up to session 8.
+    let mut unfused = |belief: &mut Belief, flip: &mut bool| {
         if belief
             .update_checked(table.row(next_row()).unwrap())
             .is_err()
@@ -178,13 +178,37 @@ fn contact_benches(c: &mut Criterion) {
     let (mut belief, mut flip) = (Belief::uniform(&s), false);
     g.bench_function("update_marginals_shift", |b| {
         b.iter(|| {
-            contact(&mut belief, &mut flip);
+            unfused(&mut belief, &mut flip);
             black_box(belief.map_identity())
         })
     });
     let (mut belief, mut flip) = (Belief::uniform(&s), false);
+    g.bench_function("loop_contact_unfused", |b| {
+        b.iter(|| black_box(unfused(&mut belief, &mut flip)))
+    });
+    // Exactly `abp_loop::run_episode`'s filter work per contact now: the last
+    // contact's move shifted in by this contact's update (one set of passes),
+    // the identity marginal (stop decisions), the location marginal (the
+    // policy's move).
+    let mut loc = vec![0.0; s.n_loc()];
+    let mut id = vec![0.0; s.n_id()];
+    let mut fused = |belief: &mut Belief, flip: &mut bool| {
+        *flip = !*flip;
+        let moved = if *flip { &mv } else { &back };
+        if belief
+            .update_checked_after_shift(moved, table.row(next_row()).unwrap())
+            .is_err()
+        {
+            belief.reset();
+        }
+        belief.identity_marginal_into(&mut id).unwrap();
+        belief.location_marginal_into(&mut loc).unwrap();
+        (id[0], loc[0])
+    };
+    let (mut belief, mut flip) = (Belief::uniform(&s), false);
+    belief.update_checked(table.row(0).unwrap()).unwrap();
     g.bench_function("loop_contact", |b| {
-        b.iter(|| black_box(contact(&mut belief, &mut flip)))
+        b.iter(|| black_box(fused(&mut belief, &mut flip)))
     });
     g.finish();
 }

@@ -8,6 +8,8 @@
 //! its size speeds the update up (likelihoods are estimates; single precision,
 //! with its ~1e-7 relative rounding, is far below their own uncertainty).
 
+use abp_core::ClassMove;
+
 use crate::{Belief, FilterError, Result, kernel};
 
 /// A table of linear-domain likelihood rows (`rows x cols`, row-major, `f32`),
@@ -119,6 +121,31 @@ impl Belief {
         self.check_row("likelihood row", row.0.len())?;
         let total = kernel::weigh_linear_f32(&self.probs, row.0, &mut self.scratch);
         self.commit_scratch(total, true)?;
+        Ok(total.ln())
+    }
+
+    /// [`Belief::shift`] by the executed move `mv` [P000 Eq. 10] and then
+    /// [`Belief::update_checked`] with `row` [P000 Eqs. 3-4], in the passes of
+    /// the update alone (the shift's copy is the update's read and its
+    /// renormalisation is left to the update's): the belief and return value
+    /// of the two calls up to rounding (the normalisers are summed in another
+    /// order, so the last bits differ).
+    ///
+    /// Errors (belief unchanged, the shift not applied either): a row of the
+    /// wrong length, a move with the wrong number of axes
+    /// ([`FilterError::MoveAxes`]), or a normaliser of the update that is zero
+    /// or underflows ([`FilterError::DegenerateBelief`]).
+    pub fn update_checked_after_shift(
+        &mut self,
+        mv: &ClassMove,
+        row: CheckedRow<'_>,
+    ) -> Result<f64> {
+        self.check_row("likelihood row", row.0.len())?;
+        self.check_move(mv)?;
+        if mv.is_zero() {
+            return self.update_checked(row);
+        }
+        let total = self.weigh_shifted(mv, row.0, f64::from, kernel::touch_lines)?;
         Ok(total.ln())
     }
 }

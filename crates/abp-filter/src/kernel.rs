@@ -146,7 +146,7 @@ pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f
 /// Loads one entry per 64-byte line of `xs` (a software prefetch in safe code:
 /// the loads are independent, only their sum waits on them).
 #[inline(always)]
-fn touch_lines(xs: &[f32]) {
+pub(crate) fn touch_lines(xs: &[f32]) {
     let mut any = 0.0f32;
     for &x in xs.iter().step_by(16) {
         any += x;

@@ -1,4 +1,6 @@
-//! Keeping the 'where' belief aligned with the sensor after a move [P000 Eq. 10].
+//! Keeping the 'where' belief aligned with the sensor after a move [P000 Eq. 10],
+//! on its own ([`Belief::shift`]) or fused into the next Bayes update
+//! [P000 Eqs. 3-4] ([`Belief::update_checked_after_shift`] and its siblings).
 
 use abp_core::{ClassMove, MAX_AXES};
 
@@ -26,31 +28,143 @@ impl Belief {
     /// is renormalised. A zero move leaves the belief exactly unchanged.
     /// Allocation-free.
     ///
+    /// When a Bayes update follows at once (the loop's next contact),
+    /// [`Belief::update_checked_after_shift`] and its siblings do both in the
+    /// passes of the update alone.
+    ///
     /// Errors with [`FilterError::MoveAxes`] (belief unchanged) when the move
     /// has a different number of axes than the grid.
     pub fn shift(&mut self, mv: &ClassMove) -> Result<()> {
-        if mv.n_axes() != self.n_axes {
-            return Err(FilterError::MoveAxes {
-                expected: self.n_axes,
-                found: mv.n_axes(),
-            });
-        }
+        self.check_move(mv)?;
         if mv.is_zero() {
             return Ok(());
         }
-        let d = mv.deltas();
+        let layout = Layout::of(self);
+        let mut runs = Runs::new(Plain {
+            src: &self.probs,
+            dst: &mut self.scratch,
+            value: layout.fill,
+        });
+        layout.runs(mv.deltas(), &mut runs);
+        runs.finish();
+        let total = kernel::sum(&self.scratch);
+        self.commit_scratch(total, false)
+    }
+
+    /// Errors unless `mv` has one delta per location axis.
+    pub(crate) fn check_move(&self, mv: &ClassMove) -> Result<()> {
+        if mv.n_axes() == self.n_axes {
+            Ok(())
+        } else {
+            Err(FilterError::MoveAxes {
+                expected: self.n_axes,
+                found: mv.n_axes(),
+            })
+        }
+    }
+
+    /// The shift by the non-zero move `mv` [P000 Eq. 10] and the Bayes update
+    /// with the row `lik` (read through `wide`) [P000 Eqs. 3-4] in the passes
+    /// of the update alone: `posterior[n] = lik[n] src(n) / U`, with `src(n)`
+    /// the shifted-from entry or the fill value `1/N`, and `U = sum_n
+    /// lik[n] src(n)`. The shift's own normaliser `S` (the shifted mass before
+    /// renormalising) is summed from the location marginal, so the returned
+    /// normaliser of the update as [P000 Eq. 4] defines it, `T = U / S`, is the
+    /// one of shifting and then updating (up to rounding).
+    ///
+    /// `row` and `mv` must have been checked against the belief. With `touch`
+    /// the row's cache lines are loaded first (a replayed row from memory).
+    ///
+    /// Errors with [`FilterError::DegenerateBelief`] (belief unchanged, the
+    /// shift not applied either) when `T` or `U` is zero, subnormal or not finite.
+    pub(crate) fn weigh_shifted<T: Copy>(
+        &mut self,
+        mv: &ClassMove,
+        row: &[T],
+        wide: impl Fn(T) -> f64 + Copy,
+        touch: impl Fn(&[T]) + Copy,
+    ) -> Result<f64> {
+        debug_assert!(!mv.is_zero() && mv.n_axes() == self.n_axes);
+        debug_assert_eq!(row.len(), self.probs.len());
+        if !self.marginals_valid {
+            // The location sums of the belief (the buffer is free until the next commit).
+            kernel::location_sums(&self.probs, &mut self.marginals.location);
+        }
+        let layout = Layout::of(self);
+        let (probs, scratch, location) = (&self.probs, &mut self.scratch, &self.marginals.location);
+        let shifted_mass = crate::simd::dispatch(
+            #[inline(always)]
+            || {
+                touch(row);
+                let mut runs = Runs::new(Weighed {
+                    src: probs,
+                    row,
+                    out: scratch,
+                    value: layout.fill,
+                    wide,
+                    n_id: layout.n_id,
+                    location,
+                    copied: [0.0; 8],
+                    filled: 0,
+                });
+                layout.runs(mv.deltas(), &mut runs);
+                runs.finish().shifted_mass()
+            },
+        );
+        let total = kernel::sum(&self.scratch);
+        let normaliser = total / shifted_mass;
+        if !(normaliser.is_finite()
+            && normaliser >= f64::MIN_POSITIVE
+            && total >= f64::MIN_POSITIVE)
+        {
+            return Err(FilterError::DegenerateBelief {
+                total_mass: normaliser,
+            });
+        }
+        self.commit_scratch(total, true)?;
+        Ok(normaliser)
+    }
+}
+
+/// The shape of a belief's grid, copied out so the runs can be enumerated
+/// while its buffers are borrowed.
+#[derive(Clone, Copy)]
+struct Layout {
+    n_loc: usize,
+    n_id: usize,
+    n_axes: usize,
+    classes: [usize; MAX_AXES],
+    strides: [usize; MAX_AXES],
+    /// The uniform prior value `1/N` of classes shifted in from outside the grid.
+    fill: f64,
+}
+
+impl Layout {
+    fn of(belief: &Belief) -> Self {
+        Self {
+            n_loc: belief.n_loc,
+            n_id: belief.n_id,
+            n_axes: belief.n_axes,
+            classes: belief.classes,
+            strides: belief.strides,
+            fill: 1.0 / belief.probs.len() as f64,
+        }
+    }
+
+    /// Emits the shifted belief by the non-zero move `d` as runs in ascending
+    /// target order, each written once: copies `dst[at..at + len] =
+    /// src[from..from + len]` and fills with `1/N` [P000 Eq. 10]. Every `at`,
+    /// `from` and `len` is a multiple of `N_id` (whole locations).
+    #[inline(always)]
+    fn runs(&self, d: &[i64], sink: &mut impl RunSink) {
         let last = self.n_axes - 1;
         let n_id = self.n_id;
         let c_last = self.classes[last];
         // Target classes `t` on the last (contiguous) axis with a source `t - d` inside it.
         let lo = clamp_class(i128::from(d[last]), c_last);
         let hi = clamp_class(c_last as i128 + i128::from(d[last]), c_last);
-        let fill = 1.0 / self.probs.len() as f64;
         let row = c_last * n_id;
         let mut outer = [0usize; MAX_AXES];
-        // Consecutive rows often continue one copy (a move along the outer
-        // axes only) or one fill: each run is written once, not row by row.
-        let mut runs = Runs::new(&self.probs, &mut self.scratch, fill);
         for o in 0..self.n_loc / c_last {
             let start = o * row;
             // Source flat location of class 0 on the last axis, if the outer axes are inside.
@@ -67,11 +181,11 @@ impl Belief {
             match src {
                 Some(base) if lo < hi => {
                     let first = base + (lo as i128 - i128::from(d[last])) as usize;
-                    runs.fill(start, lo * n_id);
-                    runs.copy(start + lo * n_id, first * n_id, (hi - lo) * n_id);
-                    runs.fill(start + hi * n_id, row - hi * n_id);
+                    sink.fill(start, lo * n_id);
+                    sink.copy(start + lo * n_id, first * n_id, (hi - lo) * n_id);
+                    sink.fill(start + hi * n_id, row - hi * n_id);
                 }
-                _ => runs.fill(start, row),
+                _ => sink.fill(start, row),
             }
             debug_assert_eq!(
                 o * c_last,
@@ -85,37 +199,65 @@ impl Belief {
                 outer[a] = 0;
             }
         }
-        runs.flush();
-        let total = kernel::sum(&self.scratch);
-        self.commit_scratch(total, false)
     }
 }
 
-/// Writes the shifted belief into `dst` as maximal runs: copies from `src`
-/// and fills with the uniform value, each merged with the next when they
-/// continue each other. Runs are written in ascending `dst` order and never
-/// overlap, so every entry is written exactly once.
-struct Runs<'a> {
-    src: &'a [f64],
-    dst: &'a mut [f64],
-    value: f64,
-    /// Pending copy: `dst[at..at + len] = src[from..from + len]`.
+/// Where the runs of a shifted belief go.
+trait RunSink {
+    /// `dst[at..at + len] = src[from..from + len]`.
+    fn copy(&mut self, at: usize, from: usize, len: usize);
+    /// `dst[at..at + len] = 1/N`.
+    fn fill(&mut self, at: usize, len: usize);
+}
+
+/// Merges runs into maximal ones before passing them on: consecutive rows
+/// often continue one copy (a move along the outer axes only) or one fill,
+/// so each is written once, not row by row. Runs arrive in ascending `dst`
+/// order and never overlap, so every entry is still written exactly once.
+struct Runs<K> {
+    sink: K,
+    /// Pending copy: `(at, from, len)`.
     copy: (usize, usize, usize),
-    /// Pending fill: `dst[at..at + len] = value`.
+    /// Pending fill: `(at, len)`.
     fill: (usize, usize),
 }
 
-impl<'a> Runs<'a> {
-    fn new(src: &'a [f64], dst: &'a mut [f64], value: f64) -> Self {
+impl<K: RunSink> Runs<K> {
+    fn new(sink: K) -> Self {
         Self {
-            src,
-            dst,
-            value,
+            sink,
             copy: (0, 0, 0),
             fill: (0, 0),
         }
     }
 
+    #[inline(always)]
+    fn flush_copy(&mut self) {
+        let (at, from, len) = std::mem::take(&mut self.copy);
+        if len > 0 {
+            self.sink.copy(at, from, len);
+        }
+    }
+
+    #[inline(always)]
+    fn flush_fill(&mut self) {
+        let (at, len) = std::mem::take(&mut self.fill);
+        if len > 0 {
+            self.sink.fill(at, len);
+        }
+    }
+
+    /// Writes the pending runs and returns the sink.
+    #[inline(always)]
+    fn finish(mut self) -> K {
+        self.flush_copy();
+        self.flush_fill();
+        self.sink
+    }
+}
+
+impl<K: RunSink> RunSink for Runs<K> {
+    #[inline(always)]
     fn copy(&mut self, at: usize, from: usize, len: usize) {
         let (a, f, l) = self.copy;
         if l > 0 && a + l == at && f + l == from {
@@ -126,6 +268,7 @@ impl<'a> Runs<'a> {
         }
     }
 
+    #[inline(always)]
     fn fill(&mut self, at: usize, len: usize) {
         let (a, l) = self.fill;
         if l > 0 && a + l == at {
@@ -135,20 +278,82 @@ impl<'a> Runs<'a> {
             self.fill = (at, len);
         }
     }
+}
 
-    fn flush_copy(&mut self) {
-        let (at, from, len) = std::mem::take(&mut self.copy);
+/// The plain shift: copies and fills into the scratch buffer.
+struct Plain<'a> {
+    src: &'a [f64],
+    dst: &'a mut [f64],
+    value: f64,
+}
+
+impl RunSink for Plain<'_> {
+    fn copy(&mut self, at: usize, from: usize, len: usize) {
         self.dst[at..at + len].copy_from_slice(&self.src[from..from + len]);
     }
 
-    fn flush_fill(&mut self) {
-        let (at, len) = std::mem::take(&mut self.fill);
+    fn fill(&mut self, at: usize, len: usize) {
         self.dst[at..at + len].fill(self.value);
     }
+}
 
-    fn flush(mut self) {
-        self.flush_copy();
-        self.flush_fill();
+/// The shift fused into a Bayes update: each run is written already
+/// multiplied by the likelihood row [P000 Eq. 3], and the shifted mass is
+/// summed from the location marginal of the source (8 partial sums).
+struct Weighed<'a, T, W> {
+    src: &'a [f64],
+    row: &'a [T],
+    out: &'a mut [f64],
+    value: f64,
+    wide: W,
+    n_id: usize,
+    /// Location marginal of `src` [P000 Eq. 5].
+    location: &'a [f64],
+    /// Partial sums of the copied source mass.
+    copied: [f64; 8],
+    /// Number of filled entries.
+    filled: usize,
+}
+
+impl<T: Copy, W: Fn(T) -> f64> Weighed<'_, T, W> {
+    /// The shift's normaliser `S`: the copied mass plus `1/N` per filled entry.
+    #[inline(always)]
+    fn shifted_mass(&self) -> f64 {
+        let c = &self.copied;
+        (((c[0] + c[4]) + (c[1] + c[5])) + ((c[2] + c[6]) + (c[3] + c[7])))
+            + self.value * self.filled as f64
+    }
+}
+
+impl<T: Copy, W: Fn(T) -> f64> RunSink for Weighed<'_, T, W> {
+    #[inline(always)]
+    fn copy(&mut self, at: usize, from: usize, len: usize) {
+        let out = &mut self.out[at..at + len];
+        let (src, row) = (&self.src[from..from + len], &self.row[at..at + len]);
+        for ((o, &p), &l) in out.iter_mut().zip(src).zip(row) {
+            *o = p * (self.wide)(l);
+        }
+        let first = from / self.n_id;
+        let (chunks, tail) = self.location[first..first + len / self.n_id].as_chunks::<8>();
+        let mut acc = self.copied;
+        for c in chunks {
+            for k in 0..8 {
+                acc[k] += c[k];
+            }
+        }
+        for (a, &m) in acc.iter_mut().zip(tail) {
+            *a += m;
+        }
+        self.copied = acc;
+    }
+
+    #[inline(always)]
+    fn fill(&mut self, at: usize, len: usize) {
+        let (out, row) = (&mut self.out[at..at + len], &self.row[at..at + len]);
+        for (o, &l) in out.iter_mut().zip(row) {
+            *o = self.value * (self.wide)(l);
+        }
+        self.filled += len;
     }
 }
 

@@ -1,5 +1,8 @@
 //! Recursive Bayes updates of the joint belief [P000 Eqs. 3-4].
 
+use abp_core::ClassMove;
+
+use crate::exp::exp_nonpos;
 use crate::{Belief, FilterError, Result, kernel};
 
 impl Belief {
@@ -18,16 +21,7 @@ impl Belief {
     /// (an all `-inf` row included), or a normaliser that is zero or underflows
     /// ([`FilterError::DegenerateBelief`]).
     pub fn update_log(&mut self, log_lik: &[f64]) -> Result<f64> {
-        self.check_row("log-likelihood row", log_lik.len())?;
-        let (_, max, probe) = kernel::range_and_probe(log_lik);
-        if probe.is_nan() {
-            let (index, &value) = log_lik
-                .iter()
-                .enumerate()
-                .find(|(_, v)| !v.is_finite())
-                .expect("the probe is NaN only if an entry is not finite");
-            return Err(FilterError::NonFiniteLogLikelihood { index, value });
-        }
+        let max = self.check_log_row(log_lik)?;
         let total = kernel::weigh_log(&self.probs, log_lik, max, &mut self.scratch);
         self.commit_scratch(total, true)?;
         Ok(total.ln() + max)
@@ -47,6 +41,65 @@ impl Belief {
     /// ([`FilterError::DegenerateBelief`]). Since the belief sums to 1 the
     /// normaliser never exceeds the row maximum, so any finite row is safe.
     pub fn update_lik(&mut self, lik: &[f64]) -> Result<f64> {
+        self.check_lik_row(lik)?;
+        let total = kernel::weigh_linear(&self.probs, lik, &mut self.scratch);
+        self.commit_scratch(total, true)?;
+        Ok(total.ln())
+    }
+
+    /// [`Belief::shift`] by the executed move `mv` [P000 Eq. 10] and then
+    /// [`Belief::update_log`] with `log_lik` [P000 Eqs. 3-4] in the passes of
+    /// the update alone, as [`Belief::update_checked_after_shift`]: the belief
+    /// and return value of the two calls up to rounding.
+    ///
+    /// Errors (belief unchanged, the shift not applied either): those of
+    /// [`Belief::update_log`] and a move with the wrong number of axes
+    /// ([`FilterError::MoveAxes`]).
+    pub fn update_log_after_shift(&mut self, mv: &ClassMove, log_lik: &[f64]) -> Result<f64> {
+        let max = self.check_log_row(log_lik)?;
+        self.check_move(mv)?;
+        if mv.is_zero() {
+            return self.update_log(log_lik);
+        }
+        let total = self.weigh_shifted(mv, log_lik, |l| exp_nonpos(l - max), |_| {})?;
+        Ok(total.ln() + max)
+    }
+
+    /// [`Belief::shift`] by the executed move `mv` [P000 Eq. 10] and then
+    /// [`Belief::update_lik`] with `lik` [P000 Eqs. 3-4] in the passes of the
+    /// update alone, as [`Belief::update_checked_after_shift`]: the belief and
+    /// return value of the two calls up to rounding.
+    ///
+    /// Errors (belief unchanged, the shift not applied either): those of
+    /// [`Belief::update_lik`] and a move with the wrong number of axes
+    /// ([`FilterError::MoveAxes`]).
+    pub fn update_lik_after_shift(&mut self, mv: &ClassMove, lik: &[f64]) -> Result<f64> {
+        self.check_lik_row(lik)?;
+        self.check_move(mv)?;
+        if mv.is_zero() {
+            return self.update_lik(lik);
+        }
+        let total = self.weigh_shifted(mv, lik, |l| l, |_| {})?;
+        Ok(total.ln())
+    }
+
+    /// Errors unless `log_lik` is a finite row of the belief's length; returns its maximum.
+    fn check_log_row(&self, log_lik: &[f64]) -> Result<f64> {
+        self.check_row("log-likelihood row", log_lik.len())?;
+        let (_, max, probe) = kernel::range_and_probe(log_lik);
+        if probe.is_nan() {
+            let (index, &value) = log_lik
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !v.is_finite())
+                .expect("the probe is NaN only if an entry is not finite");
+            return Err(FilterError::NonFiniteLogLikelihood { index, value });
+        }
+        Ok(max)
+    }
+
+    /// Errors unless `lik` is a finite, non-negative row of the belief's length.
+    fn check_lik_row(&self, lik: &[f64]) -> Result<()> {
         self.check_row("likelihood row", lik.len())?;
         let (min, _, probe) = kernel::range_and_probe(lik);
         if probe.is_nan() || min < 0.0 {
@@ -57,9 +110,7 @@ impl Belief {
                 .expect("the probe is NaN or the minimum negative only for a bad entry");
             return Err(FilterError::InvalidLikelihood { index, value });
         }
-        let total = kernel::weigh_linear(&self.probs, lik, &mut self.scratch);
-        self.commit_scratch(total, true)?;
-        Ok(total.ln())
+        Ok(())
     }
 }
 

@@ -204,6 +204,75 @@ proptest! {
             b.shift(mv).unwrap();
             assert_normalised(&b)?;
         }
+        // The fused shift-and-update leaves a normalised belief after every call.
+        let mut b = Belief::uniform(&s);
+        b.update_log(&rows[0]).unwrap();
+        for (row, mv) in rows.iter().zip(&moves) {
+            b.update_log_after_shift(mv, row).unwrap();
+            assert_normalised(&b)?;
+        }
+    }
+
+    /// A shift fused into the next update [P000 Eqs. 3-4, 10] gives the belief,
+    /// the marginals and the log marginal likelihood of shifting and then
+    /// updating, within a relative 1e-12 (the normalisers are summed in another
+    /// order), for each kind of row; after a plain shift (marginals not cached)
+    /// as well as after an update.
+    #[test]
+    fn update_after_shift_equals_shift_then_update((s, rows, moves) in wide_case(6)) {
+        let mut reference = Belief::uniform(&s);
+        reference.update_log(&rows[0]).unwrap();
+        for (k, (row, mv)) in rows.iter().zip(&moves).enumerate() {
+            if k % 4 == 3 {
+                reference.shift(&mv.reversed()).unwrap();
+            }
+            let mut fused = reference.clone();
+            let max = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let lik: Vec<f64> = row.iter().map(|v| (v - max).exp()).collect();
+            let table = LikelihoodRows::new(lik.len(), lik.clone()).unwrap();
+            let checked = table.row(0).unwrap();
+            reference.shift(mv).unwrap();
+            let (want, got) = match k % 3 {
+                0 => (reference.update_log(row), fused.update_log_after_shift(mv, row)),
+                1 => (reference.update_lik(&lik), fused.update_lik_after_shift(mv, &lik)),
+                _ => (reference.update_checked(checked), fused.update_checked_after_shift(mv, checked)),
+            };
+            prop_assert!((want.unwrap() - got.unwrap()).abs() < TOL);
+            for (g, w) in fused.probs().iter().zip(reference.probs()) {
+                prop_assert!((g - w).abs() <= TOL * w, "{g} vs {w}");
+            }
+            assert_close(&fused.location_marginal(), &reference.location_marginal())?;
+            assert_close(&fused.identity_marginal(), &reference.identity_marginal())?;
+            assert_normalised(&fused)?;
+        }
+    }
+
+    /// At the paper's task size the loop's fused contacts (a checked row after
+    /// every move) stay within a relative 1e-12 of shifting and then updating
+    /// over 40 contacts, each run on its own.
+    #[test]
+    fn paper_sized_fused_contacts_follow_shift_then_update(
+        rows in prop::collection::vec(prop::collection::vec(-12.0f64..0.0, 1000), 8),
+        moves in prop::collection::vec((-3i64..=3, -3i64..=3), 40),
+    ) {
+        let s = space(&[20, 10], 5);
+        let flat: Vec<f64> = rows.iter().flatten().map(|v| v.exp()).collect();
+        let table = LikelihoodRows::new(1000, flat).unwrap();
+        let (mut fused, mut reference) = (Belief::uniform(&s), Belief::uniform(&s));
+        fused.update_checked(table.row(0).unwrap()).unwrap();
+        reference.update_checked(table.row(0).unwrap()).unwrap();
+        for (t, &(dx, dy)) in moves.iter().enumerate() {
+            let mv = ClassMove::new(&[dx, dy]).unwrap();
+            let row = table.row((t + 1) % table.rows()).unwrap();
+            let got = fused.update_checked_after_shift(&mv, row).unwrap();
+            reference.shift(&mv).unwrap();
+            let want = reference.update_checked(row).unwrap();
+            prop_assert!((got - want).abs() < TOL);
+            assert_normalised(&fused)?;
+            for (g, w) in fused.probs().iter().zip(reference.probs()) {
+                prop_assert!((g - w).abs() <= TOL * w, "{g} vs {w}");
+            }
+        }
     }
 
     /// At the paper's task size (20 x 10 locations, 5 identities: the chunked
@@ -371,4 +440,72 @@ proptest! {
         }
         prop_assert_eq!(move_decision(&loc, 0.0), Some(b.map_location()));
     }
+}
+
+/// A fused shift and update whose update is degenerate is an error that leaves
+/// the belief as it was: not updated and not shifted either.
+#[test]
+fn degenerate_update_after_a_shift_is_an_error_and_changes_nothing() {
+    use abp_filter::FilterError;
+    let s = space(&[4], 1);
+    let mut b = Belief::from_probs(&s, &[1.0, 0.0, 0.0, 0.0]).unwrap();
+    let before = b.clone();
+    let (loc, id) = (b.location_marginal(), b.identity_marginal());
+    // Shifted by +1 the mass is on classes 0 (the fill) and 1; the row has none there.
+    let mv = ClassMove::new(&[1]).unwrap();
+    let row = [0.0, 0.0, 1.0, 1.0];
+    let table = LikelihoodRows::new(4, row.to_vec()).unwrap();
+    let log_row = [-1e4, -1e4, 0.0, 0.0];
+    for result in [
+        b.update_lik_after_shift(&mv, &row),
+        b.update_checked_after_shift(&mv, table.row(0).unwrap()),
+        b.update_log_after_shift(&mv, &log_row),
+    ] {
+        assert!(
+            matches!(result, Err(FilterError::DegenerateBelief { total_mass }) if total_mass < f64::MIN_POSITIVE),
+            "{result:?}"
+        );
+        assert_eq!(b, before);
+        assert_eq!(
+            (b.location_marginal(), b.identity_marginal()),
+            (loc.clone(), id.clone())
+        );
+    }
+    // Bad moves and rows are refused before anything is computed.
+    assert!(matches!(
+        b.update_lik_after_shift(&ClassMove::new(&[1, 0]).unwrap(), &row),
+        Err(FilterError::MoveAxes {
+            expected: 1,
+            found: 2
+        })
+    ));
+    assert!(matches!(
+        b.update_lik_after_shift(&mv, &[1.0, f64::NAN, 1.0, 1.0]),
+        Err(FilterError::InvalidLikelihood { index: 1, .. })
+    ));
+    assert!(matches!(
+        b.update_log_after_shift(&mv, &[0.0; 3]),
+        Err(FilterError::ShapeMismatch {
+            expected: 4,
+            found: 3,
+            ..
+        })
+    ));
+    assert_eq!(b, before);
+    // The same shift with a row that sees the shifted mass works, and is the two steps.
+    let mut reference = before.clone();
+    reference.shift(&mv).unwrap();
+    reference.update_lik(&[1.0, 0.5, 1.0, 1.0]).unwrap();
+    b.update_lik_after_shift(&mv, &[1.0, 0.5, 1.0, 1.0])
+        .unwrap();
+    for (g, w) in b.probs().iter().zip(reference.probs()) {
+        assert!((g - w).abs() <= TOL * w, "{g} vs {w}");
+    }
+    // A zero move is the plain update, bit for bit.
+    let mut plain = before.clone();
+    plain.update_lik(&[1.0, 0.5, 1.0, 1.0]).unwrap();
+    let mut zero = before.clone();
+    zero.update_lik_after_shift(&ClassMove::zero(1), &[1.0, 0.5, 1.0, 1.0])
+        .unwrap();
+    assert_eq!(zero, plain);
 }

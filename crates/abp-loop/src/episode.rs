@@ -18,7 +18,8 @@
 //! make. The trial records the first crossing of each threshold and runs until
 //! the largest one is crossed or the contact cap is hit.
 
-use abp_filter::Belief;
+use abp_core::ClassMove;
+use abp_filter::{Belief, FilterError};
 use abp_policy::{ActionPolicy, Policy};
 
 use crate::environment::check_action;
@@ -82,6 +83,11 @@ pub struct EpisodeScratch {
     identity_marginal: Vec<f64>,
     progress: Progress,
     contacts: u32,
+    /// A move executed since the last update whose shift [P000 Eq. 10] is
+    /// fused into the next update [P000 Eqs. 3-4] (nothing reads the belief
+    /// in between); [`run_episode`] applies it before it returns, so it is
+    /// never pending when the belief can be seen.
+    pending: Option<ClassMove>,
 }
 
 /// What one contact did to a location-steered trial.
@@ -101,10 +107,11 @@ impl EpisodeScratch {
             identity_marginal: vec![0.0; n_id],
             progress: Progress::default(),
             contacts: 0,
+            pending: None,
         }
     }
 
-    /// The belief as the last episode left it.
+    /// The belief as the last episode left it (shifted by every executed move).
     pub fn belief(&self) -> &Belief {
         &self.belief
     }
@@ -124,6 +131,7 @@ impl EpisodeScratch {
         self.belief.reset();
         self.progress = Progress::default();
         self.contacts = 0;
+        self.pending = None;
     }
 
     pub(crate) fn all_decided(&self, thresholds: &[f64]) -> bool {
@@ -138,13 +146,19 @@ impl EpisodeScratch {
         self.progress
     }
 
-    /// Updates the belief with one contact and decides the thresholds it crosses.
+    /// Updates the belief with one contact (after the shift of a pending move,
+    /// in the same passes) and decides the thresholds it crosses. On an error
+    /// the belief and the pending move are as they were.
     pub(crate) fn absorb(
         &mut self,
         evidence: Evidence<'_>,
         thresholds: &[f64],
     ) -> Result<Absorbed> {
-        evidence.update(&mut self.belief)?;
+        match &self.pending {
+            Some(mv) => evidence.update_after_shift(&mut self.belief, mv)?,
+            None => evidence.update(&mut self.belief)?,
+        }
+        self.pending = None;
         self.contacts += 1;
         self.belief
             .identity_marginal_into(&mut self.identity_marginal)?;
@@ -161,13 +175,40 @@ impl EpisodeScratch {
         &self,
         policy: &mut P,
         rng: &mut dyn rand::Rng,
-    ) -> Result<abp_core::ClassMove> {
+    ) -> Result<ClassMove> {
+        debug_assert!(self.pending.is_none(), "the policy reads a shifted belief");
         Ok(policy.decide(&self.belief, rng)?)
     }
 
     /// Shifts the belief by an executed move [P000 Eq. 10].
-    pub(crate) fn shift(&mut self, executed: &abp_core::ClassMove) -> Result<()> {
+    pub(crate) fn shift(&mut self, executed: &ClassMove) -> Result<()> {
+        self.flush()?;
         Ok(self.belief.shift(executed)?)
+    }
+
+    /// Keeps the shift by an executed move [P000 Eq. 10] for the next update
+    /// ([`EpisodeScratch::absorb`]), which applies it in its own passes.
+    ///
+    /// Errors (nothing kept) when the move has the wrong number of axes.
+    fn defer_shift(&mut self, executed: &ClassMove) -> Result<()> {
+        self.flush()?;
+        if executed.n_axes() != self.belief.n_axes() {
+            return Err(FilterError::MoveAxes {
+                expected: self.belief.n_axes(),
+                found: executed.n_axes(),
+            }
+            .into());
+        }
+        self.pending = (!executed.is_zero()).then_some(*executed);
+        Ok(())
+    }
+
+    /// Applies a pending shift on its own (a plain [`Belief::shift`]).
+    fn flush(&mut self) -> Result<()> {
+        match self.pending.take() {
+            Some(mv) => Ok(self.belief.shift(&mv)?),
+            None => Ok(()),
+        }
     }
 }
 
@@ -193,6 +234,46 @@ pub fn run_episode<E: Environment + ?Sized, P: Policy + ?Sized>(
     if let Some(t) = trajectory.as_deref_mut() {
         t.clear();
     }
+    let contacts = steer(
+        env,
+        policy,
+        scratch,
+        thresholds,
+        max_contacts,
+        rng,
+        decisions,
+        trajectory,
+    );
+    // The contacts end after an update, so only an error leaves a move to
+    // shift by; it is applied so the belief is where the sensor is.
+    let flushed = scratch.flush();
+    contacts?;
+    flushed?;
+    if !scratch.all_decided(thresholds) {
+        decisions[scratch.first_undecided()..].fill(Decision {
+            contacts: scratch.contacts,
+            identity: scratch.belief.map_identity(),
+            location: scratch.belief.map_location(),
+            true_location: env.true_location(),
+            capped: true,
+        });
+    }
+    Ok(())
+}
+
+/// The contacts of [`run_episode`] until every threshold is decided or the cap
+/// is hit; each executed move is shifted in by the next contact's update.
+#[allow(clippy::too_many_arguments)] // run_episode's own arguments
+fn steer<E: Environment + ?Sized, P: Policy + ?Sized>(
+    env: &mut E,
+    policy: &mut P,
+    scratch: &mut EpisodeScratch,
+    thresholds: &[f64],
+    max_contacts: u32,
+    rng: &mut dyn rand::Rng,
+    decisions: &mut [Decision],
+    mut trajectory: Option<&mut Vec<Step>>,
+) -> Result<()> {
     while scratch.contacts < max_contacts && !scratch.all_decided(thresholds) {
         let absorbed = scratch.absorb(env.observe()?, thresholds)?;
         let true_location = env.true_location();
@@ -218,17 +299,8 @@ pub fn run_episode<E: Environment + ?Sized, P: Policy + ?Sized>(
         let requested = scratch.request_move(policy, rng)?;
         if !requested.is_zero() {
             let executed = env.execute(&requested)?;
-            scratch.shift(&executed)?;
+            scratch.defer_shift(&executed)?;
         }
-    }
-    if !scratch.all_decided(thresholds) {
-        decisions[scratch.first_undecided()..].fill(Decision {
-            contacts: scratch.contacts,
-            identity: scratch.belief.map_identity(),
-            location: scratch.belief.map_location(),
-            true_location: env.true_location(),
-            capped: true,
-        });
     }
     Ok(())
 }

@@ -1,5 +1,6 @@
 //! The evidence of one contact and the Bayes update it drives.
 
+use abp_core::ClassMove;
 use abp_filter::{Belief, CheckedRow};
 
 use crate::Result;
@@ -24,6 +25,19 @@ impl Evidence<'_> {
             Evidence::Likelihood(row) => belief.update_lik(row)?,
             Evidence::Checked(row) => belief.update_checked(row)?,
             Evidence::LogLikelihood(row) => belief.update_log(row)?,
+        };
+        Ok(())
+    }
+
+    /// The shift of `belief` by the executed move `mv` [P000 Eq. 10] and then
+    /// Bayes' rule with this contact [P000 Eqs. 3-4], fused into the passes of
+    /// the update (the belief of the two steps up to rounding). On an error the
+    /// belief is unchanged: neither shifted nor updated.
+    pub fn update_after_shift(self, belief: &mut Belief, mv: &ClassMove) -> Result<()> {
+        match self {
+            Evidence::Likelihood(row) => belief.update_lik_after_shift(mv, row)?,
+            Evidence::Checked(row) => belief.update_checked_after_shift(mv, row)?,
+            Evidence::LogLikelihood(row) => belief.update_log_after_shift(mv, row)?,
         };
         Ok(())
     }

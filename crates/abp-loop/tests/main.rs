@@ -6,6 +6,7 @@
 mod action;
 mod fixtures;
 mod info_gain;
+mod pending_shift;
 mod properties;
 mod stop_rule;
 mod tapper;
