@@ -213,11 +213,11 @@ proptest! {
         }
     }
 
-    /// A shift fused into the next update [P000 Eqs. 3-4, 10] gives the belief,
-    /// the marginals and the log marginal likelihood of shifting and then
-    /// updating, within a relative 1e-12 (the normalisers are summed in another
-    /// order), for each kind of row; after a plain shift (marginals not cached)
-    /// as well as after an update.
+    /// A shift [P000 Eq. 10] fused into the next update [P000 Eqs. 3-4] gives
+    /// the belief, the marginals and the log marginal likelihood of shifting
+    /// and then updating, within a relative 1e-12 (the normalisers are summed
+    /// in another order), for each kind of row; after a plain shift (marginals
+    /// not cached) as well as after an update.
     #[test]
     fn update_after_shift_equals_shift_then_update((s, rows, moves) in wide_case(6)) {
         let mut reference = Belief::uniform(&s);

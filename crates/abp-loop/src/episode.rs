@@ -6,7 +6,9 @@
 //!   contact -> likelihood -> belief update [P000 Eqs. 3-4] -> stop?
 //!   [P000 Eq. 7] -> move decision and policy [P000 Eqs. 8-9] -> the
 //!   environment executes the move -> the belief is shifted by the executed
-//!   move [P000 Eq. 10].
+//!   move [P000 Eq. 10]. Nothing reads the belief between the shift and the
+//!   next update, so the shift is kept pending and done inside that update
+//!   (one set of passes over the belief, [`Evidence::update_after_shift`]).
 //! - **Action-chosen** ([`run_action_episode`], paper 002 Fig. 4): the policy
 //!   chooses an action -> contact -> Bayes update over the objects
 //!   [P002 Eqs. 4-5] -> the policy is told -> stop once the belief exceeds
