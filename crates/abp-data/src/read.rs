@@ -20,6 +20,20 @@ impl Dataset {
     /// different lengths; a NaN or infinite sample (tap, sample, channel); or a joint class
     /// without training taps (see the empty-class policy on [`Dataset`]).
     pub fn read(dir: &Path) -> Result<Dataset> {
+        Ok(Self::read_with(dir, |_, _| ())?.0)
+    }
+
+    /// [`Dataset::read`], running `on_train` on the checked training split while the
+    /// test split is still being read (for example to train a model on it: the two
+    /// overlap on two cores), and returning its result with the dataset.
+    ///
+    /// `on_train` runs only when the training split was read and passed its checks.
+    /// Errors are those of [`Dataset::read`], in the same order (the training split's
+    /// first); `on_train`'s result is dropped when the test split fails.
+    pub fn read_with<T: Send>(
+        dir: &Path,
+        on_train: impl FnOnce(&ClassSpace, &ContactSet) -> T + Send,
+    ) -> Result<(Dataset, T)> {
         let manifest_file = dir.join(MANIFEST_FILE);
         let manifest = Manifest::read(&manifest_file)?;
         let space = manifest.check(&manifest_file)?;
@@ -28,25 +42,31 @@ impl Dataset {
         // split's first.
         let (train, test) = std::thread::scope(|scope| {
             let test = scope.spawn(|| read_split(dir, Split::Test, &manifest, &space));
-            let train = read_split(dir, Split::Train, &manifest, &space);
+            let train = read_split(dir, Split::Train, &manifest, &space).and_then(|train| {
+                check_no_empty(
+                    &Split::Train.labels_file(dir),
+                    &space,
+                    &counts_per_class(&space, train.classes()),
+                )?;
+                let done = on_train(&space, &train);
+                Ok((train, done))
+            });
             let test = test
                 .join()
                 .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
             (train, test)
         });
-        let train = train?;
-        check_no_empty(
-            &Split::Train.labels_file(dir),
-            &space,
-            &counts_per_class(&space, train.classes()),
-        )?;
+        let (train, done) = train?;
         let test = test?;
-        Ok(Dataset {
-            manifest,
-            space,
-            train,
-            test,
-        })
+        Ok((
+            Dataset {
+                manifest,
+                space,
+                train,
+                test,
+            },
+            done,
+        ))
     }
 }
 

@@ -142,6 +142,35 @@ fn with_both_splits_broken_the_training_split_is_reported_first() {
 }
 
 #[test]
+fn read_with_hands_over_the_checked_training_split_and_keeps_the_error_order() {
+    let (_g, dir) = written(1);
+    let (ds, seen) = Dataset::read_with(&dir, |space, train| (space.len(), train.clone())).unwrap();
+    assert_eq!(ds, dataset(1));
+    assert_eq!(seen, (ds.space.len(), ds.train.clone()));
+    // A broken test split: its error, although the hook ran on the training split.
+    let test = Split::Test.taps_file(&dir);
+    let bytes = fs::read(&test).unwrap();
+    fs::write(&test, &bytes[..bytes.len() - 3]).unwrap();
+    let ran = std::sync::atomic::AtomicBool::new(false);
+    let err = Dataset::read_with(&dir, |_, _| {
+        ran.store(true, std::sync::atomic::Ordering::SeqCst)
+    })
+    .expect_err("the test split is truncated");
+    assert!(matches!(err, DataError::Truncated { .. }), "{err}");
+    names(&err, &test);
+    assert!(ran.load(std::sync::atomic::Ordering::SeqCst));
+    // A training class without taps: that error, and the hook never sees the split.
+    let (_g, dir) = written(2);
+    let labels = Split::Train.labels_file(&dir);
+    write_npy_f64(&Split::Train.taps_file(&dir), &[2, 2, 3], &[0.0; 12]).unwrap();
+    write_npy_i64(&labels, &[2, 3], &[1, 1, 1, 0, 0, 0]).unwrap();
+    let err = Dataset::read_with(&dir, |_, _| panic!("the hook ran on a rejected split"))
+        .expect_err("a training class has no taps");
+    assert!(matches!(err, DataError::EmptyClass { .. }), "{err}");
+    names(&err, &labels);
+}
+
+#[test]
 fn wrong_dtypes() {
     let (_g, dir) = written(1);
     let taps = Split::Train.taps_file(&dir);

@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use abp_core::ContactSet;
 use abp_data::{Dataset, Split, TapDtype};
-use abp_model::{HistogramModel, HistogramParams, ValidHistogramParams};
+use abp_model::{HistogramModel, HistogramParams};
 use abp_sim::{Recipe, ReplayIndex};
 
 use crate::likelihood_table::LikelihoodTable;
@@ -77,12 +77,19 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
     // splits are read, the model is trained and the table is computed (it fills the
     // core the single-threaded steps leave idle). Errors come in the order of a
     // sequential run: the read's, then the checksum's, then the later steps'.
+    // The model is trained on the training split while the test split is still being
+    // read (`Dataset::read_with`); its errors come after the read's and the test
+    // split's class check, as in a sequential run.
     let (prepared, checksum) = std::thread::scope(|scope| -> Result<_> {
         let checksum = scope.spawn(|| abp_data::checksum(dir));
-        let dataset = Dataset::read(dir)?;
-        mark("read dataset (checksum on its own thread)");
+        let (dataset, model) = Dataset::read_with(dir, |space, train| {
+            HistogramModel::train(space, train, &params)
+        })?;
+        mark("read dataset + train model (overlapped; checksum on its own thread)");
         require_test_classes(&dataset, dir)?;
-        let prepared = train_and_tabulate(dataset, &params, &mut mark);
+        let prepared = model
+            .map_err(ExperimentError::from)
+            .and_then(|model| tabulate(dataset, model, &mut mark));
         let checksum = checksum
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic))?;
@@ -101,15 +108,13 @@ pub fn prepare_replay(dir: &Path, model: &HistogramParams) -> Result<Prepared> {
     })
 }
 
-/// Trains the model on the training split and builds the replay state over the test
-/// split (its likelihood table and index), timing each step with `mark`.
-fn train_and_tabulate(
+/// Builds the replay state over the test split of `dataset` (its likelihood table
+/// under `model` and its index), timing each step with `mark`.
+fn tabulate(
     dataset: Dataset,
-    params: &ValidHistogramParams,
+    model: HistogramModel,
     mark: &mut impl FnMut(&'static str),
 ) -> Result<(ContactSet, HistogramModel, ReplaySetup)> {
-    let model = HistogramModel::train(&dataset.space, &dataset.train, params)?;
-    mark("train model");
     // The likelihood matrix and its exponentiated table in one fused pass.
     let table = LikelihoodTable::from_model(&model, &dataset.test)?;
     mark("likelihood matrix + table (fused)");

@@ -77,6 +77,21 @@ impl LikelihoodRows {
                 found: data.len(),
             });
         }
+        // One read-only pass (blocks without an early exit, so it vectorises) accepts a
+        // table that needs nothing done: every entry `+0` or a finite normal positive
+        // value, as the replay's likelihood kernel writes them.
+        // On the bits: positive floats order as their bits do, and negative, infinite and
+        // NaN entries all lie above `f32::MAX`'s.
+        let (low, high) = (f32::MIN_POSITIVE.to_bits(), f32::MAX.to_bits());
+        let clean = data.chunks(4096).all(|block| {
+            block.iter().fold(true, |ok, &v| {
+                let bits = v.to_bits();
+                ok & ((bits == 0) | (bits.wrapping_sub(low) <= high - low))
+            })
+        });
+        if clean {
+            return Ok(Self { cols, data });
+        }
         if let Some(pos) = data.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
             return Err(FilterError::InvalidLikelihood {
                 index: pos % cols,
@@ -184,7 +199,75 @@ mod tests {
         assert!(LikelihoodRows::from_f32(2, vec![1.0; 3]).is_err());
     }
 
+    /// The check and flush of `from_f32` as two plain passes (the code before its
+    /// read-only fast path).
+    fn two_pass(cols: usize, mut data: Vec<f32>) -> Result<LikelihoodRows> {
+        if let Some(pos) = data.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
+            return Err(FilterError::InvalidLikelihood {
+                index: pos % cols,
+                value: f64::from(data[pos]),
+            });
+        }
+        for v in &mut data {
+            if *v < f32::MIN_POSITIVE {
+                *v = 0.0;
+            }
+        }
+        Ok(LikelihoodRows { cols, data })
+    }
+
+    #[test]
+    fn single_precision_zeros_are_positive_and_late_bad_entries_are_found() {
+        let t = LikelihoodRows::from_f32(2, vec![-0.0, 1.0]).unwrap();
+        assert_eq!(t.row(0).unwrap().values()[0].to_bits(), 0);
+        let mut data = vec![0.5f32; 3 * 5000];
+        data[3 * 4999 + 2] = f32::INFINITY;
+        assert!(matches!(
+            LikelihoodRows::from_f32(3, data),
+            Err(FilterError::InvalidLikelihood { index: 2, .. })
+        ));
+    }
+
+    fn special() -> impl Strategy<Value = f32> {
+        prop_oneof![
+            4 => 0.0f32..2.0,
+            1 => Just(0.0f32),
+            1 => Just(-0.0f32),
+            1 => Just(1e-39f32),
+            1 => Just(f32::MIN_POSITIVE),
+            1 => Just(f32::MAX),
+            1 => Just(f32::NAN),
+            1 => Just(f32::INFINITY),
+            1 => Just(-1.0f32),
+        ]
+    }
+
     proptest! {
+        /// The fast path changes nothing: the same table (bit for bit) or the same error
+        /// as checking and flushing in two passes, for tables with any special value in
+        /// any block.
+        #[test]
+        fn single_precision_check_equals_two_passes(
+            len in 1usize..3,
+            fill in 0.0f32..2.0,
+            specials in prop::collection::vec((0usize..9000, special()), 0..4),
+        ) {
+            let mut data = vec![fill; 4500 * len];
+            for (pos, v) in specials {
+                if pos < data.len() {
+                    data[pos] = v;
+                }
+            }
+            let bits = |r: &Result<LikelihoodRows>| match r {
+                Ok(t) => Ok(t.data.iter().map(|v| v.to_bits()).collect::<Vec<_>>()),
+                Err(e) => Err(e.to_string()),
+            };
+            prop_assert_eq!(
+                bits(&LikelihoodRows::from_f32(3, data.clone())),
+                bits(&two_pass(3, data))
+            );
+        }
+
         #[test]
         fn checked_update_equals_the_checking_update(rows in prop::collection::vec(prop::collection::vec(0.0f64..1.0, 12), 1..6)) {
             let flat: Vec<f64> = rows.iter().flatten().map(|v| v + 1e-3).collect();

@@ -135,21 +135,48 @@ pub(crate) struct SparseBlock {
     /// Class-block accumulators, `[contacts, block width]`, from a cache line on
     /// ([`line_aligned_mut`]).
     acc: Vec<f64>,
+    /// Samples of the current contact per table row (all zero between contacts).
+    counts: Vec<u32>,
+    /// A bit per table row the current contact occupies (all zero between contacts).
+    occupied: Vec<u64>,
 }
 
 impl SparseBlock {
     /// Fills the lists of the contacts in `values` (`per` values each).
+    ///
+    /// The same rows and weights, in the same order, as [`for_each_occupied`]: one pass
+    /// over each contact's samples in memory order counts them per table row and sets a
+    /// bit per occupied row; the set bits are then walked in ascending order (no scan of
+    /// the empty rows, no branch per row).
     pub(crate) fn fill(&mut self, binning: &Binning, channels: usize, per: usize, values: &[f64]) {
         let inv = 1.0 / per as f64;
+        let bins = binning.bins();
+        let width = channels * bins;
         self.rows.clear();
         self.weights.clear();
         self.offsets.clear();
         self.offsets.push(0);
+        self.counts.resize(width, 0);
+        self.occupied.resize(width.div_ceil(64), 0);
+        let (counts, occupied) = (&mut self.counts[..width], &mut self.occupied[..]);
         for contact in values.chunks_exact(per) {
-            for_each_occupied(binning, channels, inv, contact, |row, w| {
-                self.rows.push(row);
-                self.weights.push(w);
-            });
+            for sample in contact.chunks_exact(channels) {
+                for (k, &v) in sample.iter().enumerate() {
+                    let row = k * bins + binning.bin_of(k, v);
+                    counts[row] += 1;
+                    occupied[row / 64] |= 1 << (row % 64);
+                }
+            }
+            for (w, word) in occupied.iter_mut().enumerate() {
+                let mut bits = std::mem::take(word);
+                while bits != 0 {
+                    let row = w * 64 + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    self.rows.push(row);
+                    self.weights
+                        .push(f64::from(std::mem::take(&mut counts[row])) * inv);
+                }
+            }
             self.offsets.push(self.rows.len());
         }
     }

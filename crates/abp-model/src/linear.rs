@@ -82,13 +82,17 @@ impl WithSimd for LinearRow<'_> {
             } else {
                 0.0
             };
-            *o = v as f32;
+            // Below the smallest normal `f32` the value is zero: the table then needs no
+            // flush pass of its own (and no subnormal arithmetic ever happens).
+            let f = v as f32;
+            *o = if f < f32::MIN_POSITIVE { 0.0 } else { f };
         }
         max
     }
 }
 
-/// Writes `exp(row[n] - max(row))` into `out` as `f32` and returns the max.
+/// Writes `exp(row[n] - max(row))` into `out` as `f32` and returns the max; a value
+/// below `f32::MIN_POSITIVE` (the smallest normal `f32`) is written as zero.
 ///
 /// # Errors
 /// [`ModelError::NonFiniteLikelihood`] (with `row_index`) when the row's max is not
