@@ -139,6 +139,58 @@ impl Contact {
     }
 }
 
+/// Sample values known to be finite: appended block by block, each block checked as it
+/// is appended (while it is still in cache), so a [`ContactSet`] built from them
+/// ([`ContactSet::from_finite`]) needs no second pass over them.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FiniteValues {
+    values: Vec<f64>,
+    /// Position of the first NaN or infinite value appended, if any.
+    first_bad: Option<usize>,
+}
+
+impl FiniteValues {
+    /// No values yet, room for `n` without reallocating.
+    ///
+    /// # Errors
+    /// When `n` values cannot be allocated.
+    pub fn with_capacity(n: usize) -> std::result::Result<Self, std::collections::TryReserveError> {
+        let mut values = Vec::new();
+        values.try_reserve_exact(n)?;
+        Ok(Self {
+            values,
+            first_bad: None,
+        })
+    }
+
+    /// Appends `block` and checks it.
+    pub fn extend(&mut self, block: impl IntoIterator<Item = f64>) {
+        let from = self.values.len();
+        self.values.extend(block);
+        if self.first_bad.is_none() {
+            self.first_bad = first_non_finite(&self.values[from..]).map(|p| from + p);
+        }
+    }
+
+    /// Position of the first NaN or infinite value, if any.
+    pub fn first_non_finite(&self) -> Option<usize> {
+        self.first_bad
+    }
+
+    /// The values, in order.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+}
+
+impl From<Vec<f64>> for FiniteValues {
+    /// Checks `values` in one pass.
+    fn from(values: Vec<f64>) -> Self {
+        let first_bad = first_non_finite(&values);
+        Self { values, first_bad }
+    }
+}
+
 /// A labelled set of contacts of one shape (a dataset split), stored contiguously.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContactSet {
@@ -167,6 +219,18 @@ impl ContactSet {
         values: Vec<f64>,
         classes: Vec<JointClass>,
     ) -> Result<Self> {
+        Self::from_finite(samples, channels, values.into(), classes)
+    }
+
+    /// [`ContactSet::new`] from values checked while they were collected: the same
+    /// checks and errors, without a second pass over the values.
+    pub fn from_finite(
+        samples: usize,
+        channels: usize,
+        values: FiniteValues,
+        classes: Vec<JointClass>,
+    ) -> Result<Self> {
+        let FiniteValues { values, first_bad } = values;
         let per = samples * channels;
         let expected = per * classes.len();
         if values.len() != expected || per == 0 {
@@ -175,7 +239,7 @@ impl ContactSet {
                 found: values.len(),
             });
         }
-        if let Some(pos) = first_non_finite(&values) {
+        if let Some(pos) = first_bad {
             let within = pos % per;
             return Err(CoreError::NonFiniteSample {
                 sample: within / channels,
@@ -288,6 +352,32 @@ mod tests {
             }
             let plain = values.iter().position(|v| !v.is_finite());
             prop_assert_eq!(first_non_finite(&values), plain);
+        }
+    }
+
+    proptest! {
+        /// Values checked block by block give the set (or the error) of the one-pass check.
+        #[test]
+        fn sets_from_checked_blocks_equal_checked_sets(
+            taps in 1usize..40,
+            block in 1usize..50,
+            bad in proptest::collection::vec((0usize..240, 0u8..3), 0..3),
+        ) {
+            let mut values: Vec<f64> = (0..taps * 6).map(|i| i as f64 * 0.5 - 3.0).collect();
+            for (pos, kind) in bad {
+                if pos < values.len() {
+                    values[pos] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][kind as usize];
+                }
+            }
+            let classes = vec![JointClass(0); taps];
+            let mut blocks = FiniteValues::with_capacity(values.len()).unwrap();
+            for chunk in values.chunks(block) {
+                blocks.extend(chunk.iter().copied());
+            }
+            prop_assert_eq!(blocks.first_non_finite(), first_non_finite(&values));
+            let a = ContactSet::from_finite(2, 3, blocks, classes.clone());
+            let b = ContactSet::new(2, 3, values, classes);
+            prop_assert_eq!(format!("{a:?}"), format!("{b:?}"));
         }
     }
 

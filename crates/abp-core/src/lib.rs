@@ -10,7 +10,7 @@ mod seed;
 
 pub use class_move::{ClassMove, MAX_AXES};
 pub use class_space::{ClassSpace, JointClass};
-pub use contact::{Contact, ContactRef, ContactSet, first_non_finite};
+pub use contact::{Contact, ContactRef, ContactSet, FiniteValues, first_non_finite};
 pub use error::{CoreError, Result};
 pub use identity::Identity;
 pub use location::{LocationAxis, LocationGrid};

@@ -7,10 +7,12 @@
 //! then hold exactly `product(shape) * item_size` bytes, which detects truncation before
 //! anything is allocated for the data.
 
+use std::collections::TryReserveError;
 use std::fs::File;
 use std::io::{BufReader, Cursor, Read};
 use std::path::{Path, PathBuf};
 
+use abp_core::FiniteValues;
 use npyz::{DType, Endianness, NpyHeader, Order, TypeChar};
 
 use crate::{DataError, Result};
@@ -173,16 +175,22 @@ impl OpenNpy {
 
     /// Reads all elements as `f64` (float files only).
     pub(crate) fn read_f64(self) -> Result<Vec<f64>> {
-        self.read_f64_with(|_| {})
+        self.read_f64_into()
     }
 
-    /// [`OpenNpy::read_f64`], handing each converted block to `inspect`.
-    fn read_f64_with(self, inspect: impl FnMut(&[f64])) -> Result<Vec<f64>> {
+    /// Reads all elements as `f64` (float files only), each block checked for
+    /// finiteness as it is appended, while it is still in cache (no second pass).
+    pub(crate) fn read_f64_finite(self) -> Result<FiniteValues> {
+        self.read_f64_into()
+    }
+
+    /// Reads all elements as `f64` (float files only) into a new `S`.
+    fn read_f64_into<S: Sink<f64>>(self) -> Result<S> {
         match self.elem {
-            Elem::F64 => self.collect(inspect, |b: [u8; 8], big| {
+            Elem::F64 => self.collect(|b: [u8; 8], big| {
                 f64::from_bits(word(u64::from_le_bytes(b), u64::from_be_bytes(b), big))
             }),
-            Elem::F32 => self.collect(inspect, |b: [u8; 4], big| {
+            Elem::F32 => self.collect(|b: [u8; 4], big| {
                 f64::from(f32::from_bits(word(
                     u32::from_le_bytes(b),
                     u32::from_be_bytes(b),
@@ -193,42 +201,26 @@ impl OpenNpy {
         }
     }
 
-    /// Reads all elements as `f64` (float files only) and whether every one is finite,
-    /// checked block by block while each block is still in cache (no second pass).
-    pub(crate) fn read_f64_finite(self) -> Result<(Vec<f64>, bool)> {
-        let mut finite = true;
-        let values = self.read_f64_with(|block| {
-            finite &= block.iter().fold(true, |ok, v| ok & v.is_finite());
-        })?;
-        Ok((values, finite))
-    }
-
     /// Reads all elements as `i64` (integer files only).
     pub(crate) fn read_i64(self) -> Result<Vec<i64>> {
         match self.elem {
-            Elem::I64 => self.collect(
-                |_| {},
-                |b: [u8; 8], big| word(i64::from_le_bytes(b), i64::from_be_bytes(b), big),
-            ),
-            Elem::I32 => self.collect(
-                |_| {},
-                |b: [u8; 4], big| {
-                    i64::from(word(i32::from_le_bytes(b), i32::from_be_bytes(b), big))
-                },
-            ),
+            Elem::I64 => self
+                .collect(|b: [u8; 8], big| word(i64::from_le_bytes(b), i64::from_be_bytes(b), big)),
+            Elem::I32 => self.collect(|b: [u8; 4], big| {
+                i64::from(word(i32::from_le_bytes(b), i32::from_be_bytes(b), big))
+            }),
             Elem::F32 | Elem::F64 => unreachable_kind(&self.file, "integer"),
         }
     }
 
-    /// Reads the data section in blocks of bytes and converts each element with `conv`
-    /// (given the element's bytes and whether the file is big-endian), then hands the
-    /// converted block to `inspect`. The size was checked at open time, so the file
+    /// Reads the data section in blocks of bytes, converts each element with `conv`
+    /// (given the element's bytes and whether the file is big-endian) and appends each
+    /// converted block to a new `S`. The size was checked at open time, so the file
     /// holds exactly `count()` elements.
-    fn collect<const W: usize, U>(
+    fn collect<const W: usize, U, S: Sink<U>>(
         self,
-        mut inspect: impl FnMut(&[U]),
         conv: impl Fn([u8; W], bool) -> U,
-    ) -> Result<Vec<U>> {
+    ) -> Result<S> {
         /// Bytes read per block: large enough to amortise the call, small enough for L2.
         const BLOCK: usize = 1 << 16;
         let n = self.count();
@@ -238,10 +230,9 @@ impl OpenNpy {
             big_endian,
             ..
         } = self;
-        let mut out = Vec::new();
         // A file may really be this large (a sparse file declaring 10^9 rows): refuse
         // what cannot be allocated instead of aborting.
-        out.try_reserve_exact(n).map_err(|_| DataError::TooLarge {
+        let mut out = S::with_capacity(n).map_err(|_| DataError::TooLarge {
             file: file.clone(),
             values: n as u64,
             bytes: n as u128 * std::mem::size_of::<U>() as u128,
@@ -254,16 +245,44 @@ impl OpenNpy {
             reader
                 .read_exact(bytes)
                 .map_err(|e| DataError::io(&file, "read data of", e))?;
-            let from = out.len();
-            out.extend(bytes.chunks_exact(W).map(|c| {
+            out.append(bytes.chunks_exact(W).map(|c| {
                 let mut b = [0u8; W];
                 b.copy_from_slice(c);
                 conv(b, big_endian)
             }));
-            inspect(&out[from..]);
             left -= take;
         }
         Ok(out)
+    }
+}
+
+/// Where [`OpenNpy::collect`] appends the converted blocks.
+trait Sink<U>: Sized {
+    /// Empty, with room for `n` elements.
+    fn with_capacity(n: usize) -> std::result::Result<Self, TryReserveError>;
+    /// Appends one block.
+    fn append(&mut self, block: impl Iterator<Item = U>);
+}
+
+impl<U> Sink<U> for Vec<U> {
+    fn with_capacity(n: usize) -> std::result::Result<Self, TryReserveError> {
+        let mut out = Vec::new();
+        out.try_reserve_exact(n)?;
+        Ok(out)
+    }
+
+    fn append(&mut self, block: impl Iterator<Item = U>) {
+        self.extend(block);
+    }
+}
+
+impl Sink<f64> for FiniteValues {
+    fn with_capacity(n: usize) -> std::result::Result<Self, TryReserveError> {
+        FiniteValues::with_capacity(n)
+    }
+
+    fn append(&mut self, block: impl Iterator<Item = f64>) {
+        self.extend(block);
     }
 }
 

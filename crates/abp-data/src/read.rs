@@ -85,12 +85,18 @@ pub(crate) fn read_split(
     check_taps_shape(&taps_file, taps.shape(), manifest)?;
     check_lengths(&taps_file, taps.shape()[0], &labels_file, labels.shape()[0])?;
     let classes = decode_labels(&labels_file, space, &labels.read_i64()?)?;
-    // Finiteness is checked while converting; the positions only for a bad file.
-    let (values, finite) = taps.read_f64_finite()?;
-    if !finite {
-        check_finite(&taps_file, &values, manifest.samples, manifest.channels)?;
+    // Finiteness is checked while converting (the contact set trusts that check); the
+    // positions only for a bad file.
+    let values = taps.read_f64_finite()?;
+    if values.first_non_finite().is_some() {
+        check_finite(
+            &taps_file,
+            values.values(),
+            manifest.samples,
+            manifest.channels,
+        )?;
     }
-    Ok(ContactSet::new(
+    Ok(ContactSet::from_finite(
         manifest.samples,
         manifest.channels,
         values,

@@ -351,13 +351,14 @@ fn finiteness_is_checked_in_every_block_of_the_conversion() {
             let dict =
                 format!("{{'descr': '{dtype}', 'fortran_order': False, 'shape': (40000,), }}");
             let (_dir, path) = write_tmp(&numpy_file(&dict, &data));
-            let (read, finite) = OpenNpy::open(&path, Want::Float)
+            let read = OpenNpy::open(&path, Want::Float)
                 .unwrap()
                 .read_f64_finite()
                 .unwrap();
-            assert_eq!(finite, bad.is_none(), "{dtype} {bad:?}");
-            assert_eq!(read.len(), 40_000);
-            assert_eq!(read[39_000], 9_750.0);
+            let first_bad = bad.map(|_| 39_001);
+            assert_eq!(read.first_non_finite(), first_bad, "{dtype} {bad:?}");
+            assert_eq!(read.values().len(), 40_000);
+            assert_eq!(read.values()[39_000], 9_750.0);
         }
     }
 }
