@@ -21,10 +21,12 @@ pub struct ReplayEnvironment<'a> {
     grid: &'a LocationGrid,
     coords: [usize; abp_core::MAX_AXES],
     location: usize,
+    prefetch: bool,
 }
 
 impl<'a> ReplayEnvironment<'a> {
-    /// Wraps a replay tapper and the likelihood table of the same split.
+    /// Wraps a replay tapper and the likelihood table of the same split
+    /// (prefetching the next contact's row: [`with_prefetch`](Self::with_prefetch)).
     pub fn new(tapper: ReplayTapper, table: &'a LikelihoodTable, grid: &'a LocationGrid) -> Self {
         Self {
             tapper,
@@ -32,7 +34,16 @@ impl<'a> ReplayEnvironment<'a> {
             grid,
             coords: [0; abp_core::MAX_AXES],
             location: 0,
+            prefetch: true,
         }
+    }
+
+    /// Whether each contact prefetches the row the next one will read (on by
+    /// default; off only to measure what it saves). The draws, and so every
+    /// result, are the same either way.
+    pub fn with_prefetch(mut self, prefetch: bool) -> Self {
+        self.prefetch = prefetch;
+        self
     }
 
     /// Starts a trial: object `identity` at flat location class `location`, contacts drawn with `seed`.
@@ -43,7 +54,21 @@ impl<'a> ReplayEnvironment<'a> {
         self.grid
             .coords_into(location, &mut self.coords[..self.grid.n_axes()]);
         self.location = location;
+        self.prefetch_next();
         Ok(())
+    }
+
+    /// Prefetches the likelihood row of the contact the next tap draws if the
+    /// tapper stays where it is ([`ReplayTapper::peek_index`]: the draws are
+    /// unchanged), so its memory latency overlaps this contact's update. A move
+    /// asks again for the new location.
+    fn prefetch_next(&self) {
+        if !self.prefetch {
+            return;
+        }
+        if let Some(next) = self.tapper.peek_index() {
+            self.table.prefetch_row(next);
+        }
     }
 }
 
@@ -55,6 +80,7 @@ impl Environment for ReplayEnvironment<'_> {
             expected: index + 1,
             found: self.table.rows(),
         })?;
+        self.prefetch_next();
         Ok(Evidence::Checked(row))
     }
 
@@ -74,6 +100,7 @@ impl Environment for ReplayEnvironment<'_> {
                 .move_to_location(target)
                 .map_err(LoopError::backend)?;
             self.location = target;
+            self.prefetch_next();
         }
         Ok(executed)
     }

@@ -151,3 +151,47 @@ proptest! {
         prop_assert_eq!(set.class(i), space.joint(l, rod));
     }
 }
+
+proptest! {
+    /// The prefetch hint of the replay Monte Carlo: the peeked index is the one
+    /// the next tap draws, wherever the tapper moves in between, and peeking
+    /// leaves the stream as it was (a tapper that peeks before every tap
+    /// draws exactly what one that never peeks draws).
+    #[test]
+    fn peeking_predicts_the_next_tap_and_leaves_the_stream_unchanged(
+        seed in any::<u64>(),
+        rod in 0usize..2,
+        moves in proptest::collection::vec(proptest::option::of(0usize..6), 1..40),
+    ) {
+        let (space, set) = split(None);
+        let index = Arc::new(ReplayIndex::new(space, set).unwrap());
+        let mut peeking = ReplayTapper::new(Arc::clone(&index), seed).unwrap();
+        let mut plain = ReplayTapper::new(index, seed).unwrap();
+        for t in [&mut peeking, &mut plain] {
+            t.set_object(rod).unwrap();
+        }
+        for step in moves {
+            if let Some(l) = step {
+                peeking.move_to_location(l).unwrap();
+                plain.move_to_location(l).unwrap();
+            }
+            let peeked = peeking.peek_index();
+            prop_assert_eq!(peeked, peeking.peek_index(), "a peek draws nothing");
+            let drawn = peeking.tap_index().unwrap();
+            prop_assert_eq!(peeked, Some(drawn));
+            prop_assert_eq!(plain.tap_index().unwrap(), drawn);
+        }
+    }
+}
+
+#[test]
+fn peeking_at_a_class_without_recordings_is_none() {
+    let (space, set) = split(Some(3));
+    let mut t = ReplayTapper::from_split(space, set, 1).unwrap();
+    t.set_object(1).unwrap();
+    t.move_to(&Position::new(&[0.5, 0.6]).unwrap()).unwrap();
+    assert_eq!(t.peek_index(), None);
+    assert!(t.tap_index().is_err());
+    t.move_to_location(0).unwrap();
+    assert_eq!(t.peek_index(), Some(t.tap_index().unwrap()));
+}

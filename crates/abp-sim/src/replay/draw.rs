@@ -84,9 +84,20 @@ impl ReplayDraw {
                 identity: space.id_of(n),
             });
         }
-        let t = list[self.rng.random_range(0..list.len())];
+        let t = pick(list, &mut self.rng);
         self.last = Some(t);
         Ok(t)
+    }
+
+    /// The index [`draw`](Self::draw) would return for joint class `n` next,
+    /// from a copy of the generator: the generator (and so every later draw)
+    /// is unchanged. `None` for a class without recordings.
+    pub(crate) fn peek(&self, n: JointClass) -> Option<usize> {
+        let list = self.index.contacts_of(n);
+        if list.is_empty() {
+            return None;
+        }
+        Some(pick(list, &mut self.rng.clone()))
     }
 
     /// A copy of recorded contact `t`.
@@ -97,6 +108,11 @@ impl ReplayDraw {
     pub(crate) fn last(&self) -> Option<usize> {
         self.last
     }
+}
+
+/// One entry of the non-empty `list`, uniformly, with one draw of `rng`.
+fn pick(list: &[usize], rng: &mut Pcg64Mcg) -> usize {
+    list[rng.random_range(0..list.len())]
 }
 
 #[cfg(test)]

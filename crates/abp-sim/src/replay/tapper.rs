@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use abp_core::{ClassSpace, Contact, ContactSet, JointClass};
+use abp_core::{ClassSpace, Contact, ContactSet, JointClass, LocationGrid};
 use abp_hw::{AxisRange, CartesianTapper, ContactShape, HwError, Millimetres, Position, Workspace};
 
 use super::ReplayIndex;
@@ -24,6 +24,8 @@ pub struct ReplayTapper {
     draw: ReplayDraw,
     workspace: Workspace,
     position: Position,
+    /// Flat location class of `position`, recomputed at each move.
+    location: usize,
 }
 
 impl ReplayTapper {
@@ -47,8 +49,10 @@ impl ReplayTapper {
         for (p, a) in position.as_mm_mut().iter_mut().zip(workspace.axes()) {
             *p = a.min.0;
         }
+        let draw = ReplayDraw::new(index, seed);
         Ok(Self {
-            draw: ReplayDraw::new(index, seed),
+            location: location_of(draw.index().space().location(), &position),
+            draw,
             workspace,
             position,
         })
@@ -81,13 +85,7 @@ impl ReplayTapper {
 
     /// Flat location class of the current position.
     pub fn location(&self) -> usize {
-        let grid = self.index().space().location();
-        grid.axes()
-            .iter()
-            .zip(self.position.as_mm())
-            .enumerate()
-            .map(|(a, (ax, &v))| class_on_axis(v, ax.origin, ax.step, ax.classes) * grid.stride(a))
-            .sum()
+        self.location
     }
 
     /// Joint class of the current position and object.
@@ -119,10 +117,29 @@ impl ReplayTapper {
         self.draw.draw(n)
     }
 
+    /// The index the next [`tap_index`](Self::tap_index) returns if the tapper
+    /// is neither moved, reseeded nor given another object before it, without
+    /// drawing (a copy of the generator draws: the stream is unchanged), so a
+    /// caller can fetch that contact's data ahead. `None` for a class without
+    /// recordings (the tap is then an error).
+    pub fn peek_index(&self) -> Option<usize> {
+        self.draw.peek(self.joint_class())
+    }
+
     /// Index of the contact the last tap returned.
     pub fn last_index(&self) -> Option<usize> {
         self.draw.last()
     }
+}
+
+/// Flat location class of `position` on `grid` (each axis by [`class_on_axis`]).
+fn location_of(grid: &LocationGrid, position: &Position) -> usize {
+    grid.axes()
+        .iter()
+        .zip(position.as_mm())
+        .enumerate()
+        .map(|(a, (ax, &v))| class_on_axis(v, ax.origin, ax.step, ax.classes) * grid.stride(a))
+        .sum()
 }
 
 impl CartesianTapper for ReplayTapper {
@@ -145,6 +162,7 @@ impl CartesianTapper for ReplayTapper {
     fn move_to(&mut self, target: &Position) -> abp_hw::Result<Position> {
         self.workspace.check_target(target)?;
         self.position = *target;
+        self.location = location_of(self.draw.index().space().location(), &self.position);
         Ok(self.position)
     }
 
