@@ -94,6 +94,13 @@ impl LikelihoodRows {
         if clean {
             return Ok(Self { cols, data });
         }
+        Self::check_and_flush(cols, data)
+    }
+
+    /// The general path of [`LikelihoodRows::from_f32`] (shape already
+    /// checked): the first bad entry is the error; then entries below
+    /// `f32::MIN_POSITIVE` become 0.
+    fn check_and_flush(cols: usize, mut data: Vec<f32>) -> Result<Self> {
         if let Some(pos) = data.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
             return Err(FilterError::InvalidLikelihood {
                 index: pos % cols,
@@ -226,23 +233,6 @@ mod tests {
         assert!(LikelihoodRows::from_f32(2, vec![1.0; 3]).is_err());
     }
 
-    /// The check and flush of `from_f32` as two plain passes (the code before its
-    /// read-only fast path).
-    fn two_pass(cols: usize, mut data: Vec<f32>) -> Result<LikelihoodRows> {
-        if let Some(pos) = data.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
-            return Err(FilterError::InvalidLikelihood {
-                index: pos % cols,
-                value: f64::from(data[pos]),
-            });
-        }
-        for v in &mut data {
-            if *v < f32::MIN_POSITIVE {
-                *v = 0.0;
-            }
-        }
-        Ok(LikelihoodRows { cols, data })
-    }
-
     #[test]
     fn single_precision_zeros_are_positive_and_late_bad_entries_are_found() {
         let t = LikelihoodRows::from_f32(2, vec![-0.0, 1.0]).unwrap();
@@ -291,7 +281,7 @@ mod tests {
             };
             prop_assert_eq!(
                 bits(&LikelihoodRows::from_f32(3, data.clone())),
-                bits(&two_pass(3, data))
+                bits(&LikelihoodRows::check_and_flush(3, data))
             );
         }
 
