@@ -71,7 +71,7 @@ impl LikelihoodRows {
     ///
     /// Errors: as [`LikelihoodRows::new`] (a NaN, infinite or negative entry is
     /// [`FilterError::InvalidLikelihood`]).
-    pub fn from_f32(cols: usize, mut data: Vec<f32>) -> Result<Self> {
+    pub fn from_f32(cols: usize, data: Vec<f32>) -> Result<Self> {
         if cols == 0 || !data.len().is_multiple_of(cols) {
             return Err(FilterError::ShapeMismatch {
                 what: "likelihood table",
