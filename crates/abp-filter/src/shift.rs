@@ -328,11 +328,12 @@ impl<T: Copy, W: Fn(T) -> f64> Weighed<'_, T, W> {
 impl<T: Copy, W: Fn(T) -> f64> RunSink for Weighed<'_, T, W> {
     #[inline(always)]
     fn copy(&mut self, at: usize, from: usize, len: usize) {
-        let out = &mut self.out[at..at + len];
-        let (src, row) = (&self.src[from..from + len], &self.row[at..at + len]);
-        for ((o, &p), &l) in out.iter_mut().zip(src).zip(row) {
-            *o = p * (self.wide)(l);
-        }
+        kernel::weigh(
+            &self.src[from..from + len],
+            &self.row[at..at + len],
+            &mut self.out[at..at + len],
+            &self.wide,
+        );
         let first = from / self.n_id;
         let (chunks, tail) = self.location[first..first + len / self.n_id].as_chunks::<8>();
         let mut acc = self.copied;
