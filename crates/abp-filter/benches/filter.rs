@@ -142,17 +142,7 @@ fn contact_benches(c: &mut Criterion) {
     // The bound: stream one random 4 KB row from memory (16 independent lane
     // sums, so the loop waits on memory, not on one addition chain).
     g.bench_function("read_row_only", |b| {
-        b.iter(|| {
-            let r = table.row(next_row()).unwrap();
-            let (chunks, tail) = r.values().as_chunks::<16>();
-            let mut acc = [0.0f32; 16];
-            for c in chunks {
-                for k in 0..16 {
-                    acc[k] += c[k];
-                }
-            }
-            acc.iter().sum::<f32>() + tail.iter().sum::<f32>()
-        })
+        b.iter(|| lane_sum(table.row(next_row()).unwrap().values()))
     });
     let mut loc = vec![0.0; s.n_loc()];
     let mut id = vec![0.0; s.n_id()];
@@ -210,7 +200,72 @@ fn contact_benches(c: &mut Criterion) {
     g.bench_function("loop_contact", |b| {
         b.iter(|| black_box(fused(&mut belief, &mut flip)))
     });
+    // The same contact after a diagonal move: a move along the last axis
+    // is written row by row (20 runs), not as one copy.
+    let diagonal = ClassMove::new(&[1, 1]).unwrap();
+    let diagonal_back = diagonal.reversed();
+    let (mut belief, mut flip) = (Belief::uniform(&s), false);
+    belief.update_checked(table.row(0).unwrap()).unwrap();
+    g.bench_function("loop_contact_diagonal", |b| {
+        b.iter(|| {
+            flip = !flip;
+            let moved = if flip { &diagonal } else { &diagonal_back };
+            if belief
+                .update_checked_after_shift(moved, table.row(next_row()).unwrap())
+                .is_err()
+            {
+                belief.reset();
+            }
+            belief.identity_marginal_into(&mut id).unwrap();
+            belief.location_marginal_into(&mut loc).unwrap();
+            black_box((id[0], loc[0]))
+        })
+    });
+    // The contact's arithmetic alone: its rows come from eight rows that stay in
+    // the cache, so what is left is the work on the belief.
+    let (mut belief, mut flip) = (Belief::uniform(&s), false);
+    belief.update_checked(table.row(0).unwrap()).unwrap();
+    let mut cached = 0;
+    g.bench_function("loop_contact_cached_rows", |b| {
+        b.iter(|| {
+            cached = (cached + 1) % 8;
+            flip = !flip;
+            let moved = if flip { &mv } else { &back };
+            if belief
+                .update_checked_after_shift(moved, table.row(5_000 + 10 * cached).unwrap())
+                .is_err()
+            {
+                belief.reset();
+            }
+            belief.identity_marginal_into(&mut id).unwrap();
+            belief.location_marginal_into(&mut loc).unwrap();
+            black_box((id[0], loc[0]))
+        })
+    });
+    // The bandwidth bound: the rows read in table order (the hardware prefetcher
+    // streams them), one row per iteration, so the time is 4 KB over one core's
+    // streaming bandwidth.
+    let mut streamed = 0;
+    g.bench_function("stream_row", |b| {
+        b.iter(|| {
+            streamed = (streamed + 1) % rows;
+            lane_sum(table.row(streamed).unwrap().values())
+        })
+    });
     g.finish();
+}
+
+/// Sum of `xs` in 16 independent lanes, so reading it waits on memory, not on
+/// one addition chain.
+fn lane_sum(xs: &[f32]) -> f32 {
+    let (chunks, tail) = xs.as_chunks::<16>();
+    let mut acc = [0.0f32; 16];
+    for c in chunks {
+        for k in 0..16 {
+            acc[k] += c[k];
+        }
+    }
+    acc.iter().sum::<f32>() + tail.iter().sum::<f32>()
 }
 
 criterion_group!(filter, benches, contact_benches);

@@ -155,43 +155,45 @@ impl Layout {
     /// target order, each written once: copies `dst[at..at + len] =
     /// src[from..from + len]` and fills with `1/N` [P000 Eq. 10]. Every `at`,
     /// `from` and `len` is a multiple of `N_id` (whole locations).
+    ///
+    /// The axes inside the innermost moved axis `k` are copied whole, so the
+    /// grid is walked in slabs of axis `k` (one per combination of the axes
+    /// before it: a single slab for a move along the outermost axis, one per
+    /// row for a move along the last), each a fill, one copy and a fill.
     #[inline(always)]
     fn runs(&self, d: &[i64], sink: &mut impl RunSink) {
-        let last = self.n_axes - 1;
         let n_id = self.n_id;
-        let c_last = self.classes[last];
-        // Target classes `t` on the last (contiguous) axis with a source `t - d` inside it.
-        let lo = clamp_class(i128::from(d[last]), c_last);
-        let hi = clamp_class(c_last as i128 + i128::from(d[last]), c_last);
-        let row = c_last * n_id;
+        // Target classes on axis `a` whose source `c - d[a]` lies inside it: `lo[a]..hi[a]`.
+        let (mut lo, mut hi) = ([0usize; MAX_AXES], [0usize; MAX_AXES]);
+        for a in 0..self.n_axes {
+            lo[a] = clamp_class(i128::from(d[a]), self.classes[a]);
+            hi[a] = clamp_class(self.classes[a] as i128 + i128::from(d[a]), self.classes[a]);
+        }
+        let k = (0..self.n_axes).rev().find(|&a| d[a] != 0).unwrap_or(0);
+        // Entries per step on axis `k`, per slab, and the number of slabs.
+        let step = self.strides[k] * n_id;
+        let slab = self.classes[k] * step;
+        let slabs = self.n_loc * n_id / slab;
         let mut outer = [0usize; MAX_AXES];
-        for o in 0..self.n_loc / c_last {
-            let start = o * row;
-            // Source flat location of class 0 on the last axis, if the outer axes are inside.
+        for o in 0..slabs {
+            let start = o * slab;
+            // Source flat location of the slab's class 0 on axis `k`, if the axes before it are inside.
             let mut src = Some(0usize);
-            for a in 0..last {
-                let s = outer[a] as i128 - i128::from(d[a]);
-                src = match src {
-                    Some(base) if (0..self.classes[a] as i128).contains(&s) => {
-                        Some(base + s as usize * self.strides[a])
-                    }
-                    _ => None,
-                };
+            for a in 0..k {
+                src = src
+                    .filter(|_| (lo[a]..hi[a]).contains(&outer[a]))
+                    .map(|base| base + source_class(outer[a], d[a]) * self.strides[a]);
             }
             match src {
-                Some(base) if lo < hi => {
-                    let first = base + (lo as i128 - i128::from(d[last])) as usize;
-                    sink.fill(start, lo * n_id);
-                    sink.copy(start + lo * n_id, first * n_id, (hi - lo) * n_id);
-                    sink.fill(start + hi * n_id, row - hi * n_id);
+                Some(base) if lo[k] < hi[k] => {
+                    let first = base + source_class(lo[k], d[k]) * self.strides[k];
+                    sink.fill(start, lo[k] * step);
+                    sink.copy(start + lo[k] * step, first * n_id, (hi[k] - lo[k]) * step);
+                    sink.fill(start + hi[k] * step, slab - hi[k] * step);
                 }
-                _ => sink.fill(start, row),
+                _ => sink.fill(start, slab),
             }
-            debug_assert_eq!(
-                o * c_last,
-                (0..last).map(|a| outer[a] * self.strides[a]).sum()
-            );
-            for a in (0..last).rev() {
+            for a in (0..k).rev() {
                 outer[a] += 1;
                 if outer[a] < self.classes[a] {
                     break;
@@ -200,6 +202,13 @@ impl Layout {
             }
         }
     }
+}
+
+/// The source class `c - d` of the target class `c`, which must have one
+/// (`c` in `lo..hi` of [`Layout::runs`], so `|d|` is below the axis length).
+#[inline(always)]
+fn source_class(c: usize, d: i64) -> usize {
+    (c as i128 - i128::from(d)) as usize
 }
 
 /// Where the runs of a shifted belief go.
@@ -367,6 +376,9 @@ fn clamp_class(x: i128, classes: usize) -> usize {
 mod tests {
     use abp_core::{ClassMove, ClassSpace, Identity, LocationAxis};
 
+    use proptest::prelude::*;
+
+    use super::{Layout, RunSink, Runs};
     use crate::{Belief, FilterError};
 
     fn line(n_loc: usize) -> ClassSpace {
@@ -432,6 +444,78 @@ mod tests {
             .count();
         assert_eq!(filled, 28);
         assert_eq!(b.probs().iter().filter(|&&p| p == 0.0).count(), 40 - 28 - 1);
+    }
+
+    /// Each target entry's source (`Some(from)`) or fill (`None`), as the runs wrote it.
+    struct Record {
+        source: Vec<Option<usize>>,
+        writes: Vec<u32>,
+    }
+
+    impl RunSink for Record {
+        fn copy(&mut self, at: usize, from: usize, len: usize) {
+            for j in 0..len {
+                self.source[at + j] = Some(from + j);
+                self.writes[at + j] += 1;
+            }
+        }
+
+        fn fill(&mut self, at: usize, len: usize) {
+            for j in at..at + len {
+                self.source[j] = None;
+                self.writes[j] += 1;
+            }
+        }
+    }
+
+    fn grid(classes: &[usize], n_id: usize) -> ClassSpace {
+        let axes = classes
+            .iter()
+            .enumerate()
+            .map(|(a, &c)| LocationAxis::new(format!("a{a}"), "mm", 0.0, 1.0, c).unwrap())
+            .collect();
+        let labels: Vec<String> = (0..n_id).map(|i| format!("w{i}")).collect();
+        ClassSpace::new(axes, Identity::labelled("rod", labels).unwrap()).unwrap()
+    }
+
+    proptest! {
+        /// The merged runs of any non-zero move write every entry exactly once,
+        /// from the source [P000 Eq. 10] names (`c - d` on every axis) or with
+        /// the fill when that lies outside the grid: exactly, entry by entry.
+        #[test]
+        fn runs_write_every_entry_once_from_its_eq_10_source(
+            classes in prop::collection::vec(1usize..6, 1..=4),
+            n_id in 1usize..4,
+            raw in prop::collection::vec(-7i64..=7, 4),
+            huge in prop::option::of(0usize..4),
+        ) {
+            let s = grid(&classes, n_id);
+            let mut d = raw[..classes.len()].to_vec();
+            if let Some(a) = huge.filter(|&a| a < d.len()) {
+                d[a] = if a % 2 == 0 { i64::MAX } else { i64::MIN };
+            }
+            prop_assume!(d.iter().any(|&x| x != 0));
+            let b = Belief::uniform(&s);
+            let layout = Layout::of(&b);
+            let mut runs = Runs::new(Record { source: vec![Some(usize::MAX); s.len()], writes: vec![0; s.len()] });
+            layout.runs(&d, &mut runs);
+            let got = runs.finish();
+            prop_assert!(got.writes.iter().all(|&w| w == 1), "{:?}", got.writes);
+            let grid = s.location();
+            for l in 0..grid.len() {
+                let mut source = Some(0usize);
+                for a in 0..classes.len() {
+                    let c = (l / grid.stride(a)) % classes[a];
+                    let from = c as i128 - i128::from(d[a]);
+                    source = source
+                        .filter(|_| (0..classes[a] as i128).contains(&from))
+                        .map(|base| base + from as usize * grid.stride(a));
+                }
+                for i in 0..n_id {
+                    prop_assert_eq!(got.source[l * n_id + i], source.map(|f| f * n_id + i), "location {}", l);
+                }
+            }
+        }
     }
 
     #[test]
