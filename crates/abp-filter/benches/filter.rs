@@ -221,6 +221,21 @@ fn contact_benches(c: &mut Criterion) {
             black_box((id[0], loc[0]))
         })
     });
+    // A contact that follows no move (77 % of the default sweep's contacts).
+    let mut belief = Belief::uniform(&s);
+    g.bench_function("loop_contact_no_move", |b| {
+        b.iter(|| {
+            if belief
+                .update_checked(table.row(next_row()).unwrap())
+                .is_err()
+            {
+                belief.reset();
+            }
+            belief.identity_marginal_into(&mut id).unwrap();
+            belief.location_marginal_into(&mut loc).unwrap();
+            black_box((id[0], loc[0]))
+        })
+    });
     // The contact's arithmetic alone: its rows come from eight rows that stay in
     // the cache, so what is left is the work on the belief.
     let (mut belief, mut flip) = (Belief::uniform(&s), false);
@@ -233,6 +248,21 @@ fn contact_benches(c: &mut Criterion) {
             let moved = if flip { &mv } else { &back };
             if belief
                 .update_checked_after_shift(moved, table.row(5_000 + 10 * cached).unwrap())
+                .is_err()
+            {
+                belief.reset();
+            }
+            belief.identity_marginal_into(&mut id).unwrap();
+            belief.location_marginal_into(&mut loc).unwrap();
+            black_box((id[0], loc[0]))
+        })
+    });
+    let mut belief = Belief::uniform(&s);
+    g.bench_function("loop_contact_no_move_cached_rows", |b| {
+        b.iter(|| {
+            cached = (cached + 1) % 8;
+            if belief
+                .update_checked(table.row(5_000 + 10 * cached).unwrap())
                 .is_err()
             {
                 belief.reset();
