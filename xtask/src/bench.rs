@@ -15,15 +15,22 @@ use crate::{git_revision, workspace_root};
 /// Steering thresholds of the comparison sweep: passive, weakly active, fully active.
 const COMPARE_THETA_LOC: [f64; 3] = [1.0, 0.5, 0.0];
 
-/// Runs `config` into `results/<name>` (replaced) and returns the outcome and its wall time.
+/// Runs `config` into `<args.out or results>/<name>` (replaced) and returns
+/// the outcome and its wall time.
 fn timed_sweep(
     name: &str,
     config: &SolidSweepConfig,
-    threads: Option<usize>,
+    args: &BenchArgs,
 ) -> anyhow::Result<(SolidOutcome, f64)> {
-    let out = workspace_root().join("results").join(name);
+    let threads = args.threads;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| workspace_root().join("results"))
+        .join(name);
     if out.exists() {
-        std::fs::remove_dir_all(&out)?;
+        std::fs::remove_dir_all(&out)
+            .with_context(|| format!("removing the previous bench output {}", out.display()))?;
     }
     let options = SweepOptions {
         out,
@@ -54,7 +61,7 @@ pub(crate) fn run(args: BenchArgs) -> anyhow::Result<()> {
         trials: args.trials,
         ..SolidSweepConfig::default()
     };
-    let (outcome, wall) = timed_sweep("bench-solid", &config, args.threads)?;
+    let (outcome, wall) = timed_sweep("bench-solid", &config, &args)?;
     let trials: u64 = outcome
         .results
         .iter()
@@ -81,7 +88,7 @@ fn compare_numpy(args: &BenchArgs) -> anyhow::Result<()> {
         trials: Some(trials),
         ..SolidSweepConfig::default()
     };
-    let (outcome, wall) = timed_sweep("bench-compare", &config, args.threads)?;
+    let (outcome, wall) = timed_sweep("bench-compare", &config, args)?;
     println!(
         "\ncomparison sweep (solid-2d, 12 theta_id x {} theta_loc x {trials} trials), abp:",
         COMPARE_THETA_LOC.len()

@@ -238,4 +238,9 @@ pub(crate) struct BenchArgs {
     /// 2-D comparison sweep (12 theta_id x 3 theta_loc) and print the ratios.
     #[arg(long)]
     pub(crate) compare_numpy: bool,
+    /// Folder of the benchmark sweeps' outputs (`bench-solid/`, `bench-compare/`,
+    /// each replaced by the next run; default: the workspace's `results/`). Give
+    /// each of two binaries timed side by side its own folder.
+    #[arg(long)]
+    pub(crate) out: Option<std::path::PathBuf>,
 }

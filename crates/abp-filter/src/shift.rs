@@ -351,8 +351,12 @@ impl<T: Copy, W: Fn(T) -> f64> RunSink for Weighed<'_, T, W> {
                 acc[k] += c[k];
             }
         }
-        for (a, &m) in acc.iter_mut().zip(tail) {
-            *a += m;
+        // The tail padded with zeros, all eight lanes added at once: `x + 0.0`
+        // is `x` for these non-negative sums, so the bits are those of adding
+        // the tail alone, and no masked store of the lanes (which a full-width
+        // reload of them could not forward from, a stall per run) is left.
+        for k in 0..8 {
+            acc[k] += tail.get(k).copied().unwrap_or(0.0);
         }
         self.copied = acc;
     }
