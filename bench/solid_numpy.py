@@ -105,8 +105,11 @@ def likelihood_rows(taps, log_table, lo, scale, bins):
 
 
 def run_steering(lik, by_class, counts, classes, n_id, values, fixation, theta_loc, theta_id,
-                 trials, max_contacts, rng):
-    """One steering configuration, all trials at once, every threshold from one pass."""
+                 trials, max_contacts, rng, belief_dtype=np.float64):
+    """One steering configuration, all trials at once, every threshold from one pass.
+
+    `belief_dtype` is the precision of the belief (float64 as abp; float32 for
+    bench/belief_precision.py's paired comparison)."""
     n_loc = int(np.prod(classes))
     n = n_loc * n_id
     strides = np.array([int(np.prod(classes[a + 1 :])) for a in range(len(classes))])
@@ -119,7 +122,7 @@ def run_steering(lik, by_class, counts, classes, n_id, values, fixation, theta_l
     ident = rng.integers(0, n_id, trials)
     start = loc.copy()
     coords = (loc[:, None] // strides) % np.array(classes)  # [trials, axes]
-    belief = np.full((trials, n), 1.0 / n)
+    belief = np.full((trials, n), 1.0 / n, dtype=belief_dtype)
     # Per threshold: contacts, MAP identity, MAP location, true location, decided?
     d_taps = np.zeros((trials, n_thr), dtype=np.int64)
     d_id = np.zeros((trials, n_thr), dtype=np.int64)
@@ -127,6 +130,7 @@ def run_steering(lik, by_class, counts, classes, n_id, values, fixation, theta_l
     d_true = np.zeros((trials, n_thr), dtype=np.int64)
     decided = np.zeros((trials, n_thr), dtype=bool)
     active = np.arange(trials)
+    degenerate = 0
     # Target location of every location class after a shift by each move: computed per step.
     loc_coords = (np.arange(n_loc)[:, None] // strides) % np.array(classes)  # [n_loc, axes]
 
@@ -135,7 +139,9 @@ def run_steering(lik, by_class, counts, classes, n_id, values, fixation, theta_l
         c = loc[active] * n_id + ident[active]
         taps = by_class[c, (rng.random(len(active)) * counts[c]).astype(np.int64)]
         b *= lik[taps]
-        b /= b.sum(1, keepdims=True)
+        total = b.sum(1, keepdims=True)
+        degenerate += int((total == 0).sum())  # abp: FilterError::DegenerateBelief
+        b /= total
         b3 = b.reshape(len(active), n_loc, n_id)
         id_marg = b3.sum(1)
         loc_marg = b3.sum(2)
@@ -173,7 +179,8 @@ def run_steering(lik, by_class, counts, classes, n_id, values, fixation, theta_l
                 src_flat = np.where(inside, src @ strides, 0)
                 b3 = belief[m].reshape(len(m), n_loc, n_id)
                 shifted = np.take_along_axis(b3, src_flat[:, :, None], 1)
-                shifted = np.where(inside[:, :, None], shifted, 1.0 / n).reshape(len(m), n)
+                fill = np.asarray(1.0 / n, dtype=belief_dtype)
+                shifted = np.where(inside[:, :, None], shifted, fill).reshape(len(m), n)
                 belief[m] = shifted / shifted.sum(1, keepdims=True)
     # Thresholds never crossed get the MAP decision at the cap.
     open_ = ~decided
@@ -194,6 +201,8 @@ def run_steering(lik, by_class, counts, classes, n_id, values, fixation, theta_l
         "mean_err_id": err_id.mean(0).tolist(),
         "capped": open_.sum(0).tolist(),
         "start": start,
+        "per_trial": (d_taps, d_id, d_map, err_id),
+        "degenerate": degenerate,
     }
 
 
@@ -249,6 +258,8 @@ def main():
         r = run_steering(lik, by_class, counts, classes, n_id, values, fixation, theta_loc,
                          theta_id, args.trials, args.max_contacts, rng)
         r.pop("start")
+        r.pop("per_trial")
+        r.pop("degenerate")
         r["theta_loc"] = theta_loc
         results.append(r)
     t_mc = time.perf_counter()
