@@ -35,19 +35,8 @@ def prepare(dataset, bins=100, eps=1e-16):
     test_cls = ref.joint_classes(load("test", "labels.npy"), classes, n_id)
     log_table, lo, scale = ref.train(load("train", "taps.npy"), train_cls, n_classes, bins, eps)
     lik = ref.likelihood_rows(load("test", "taps.npy"), log_table, lo, scale, bins)
-    counts = np.bincount(test_cls, minlength=n_classes)
-    if (counts == 0).any():
-        sys.exit(f"{dataset}: the test split misses joint class {int(np.argmin(counts))}")
-    order = np.argsort(test_cls, kind="stable")
-    by_class = np.zeros((n_classes, counts.max()), dtype=np.int64)
-    offsets = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    for c in range(n_classes):
-        by_class[c, : counts[c]] = order[offsets[c] : offsets[c] + counts[c]]
-    fixation_mm = [ax[1] + (0.25 if a == 1 else 0.5) * ax[2] * ax[3] for a, ax in enumerate(axes)]
-    fixation = [
-        min(max(int(np.floor((v - ax[1]) / ax[2] + 1e-9)), 0), ax[3] - 1)
-        for v, ax in zip(fixation_mm, axes)
-    ]
+    counts, by_class = ref.replay_index(test_cls, n_classes, dataset)
+    fixation = ref.fixation_classes(axes)
     return lik, by_class, counts, classes, n_id, values, fixation
 
 

@@ -206,6 +206,30 @@ def run_steering(lik, by_class, counts, classes, n_id, values, fixation, theta_l
     }
 
 
+def replay_index(test_cls, n_classes, dataset):
+    """Per joint class, its number of test taps and their indices (the replay draws from them)."""
+    counts = np.bincount(test_cls, minlength=n_classes)
+    if (counts == 0).any():
+        sys.exit(f"{dataset}: the test split misses joint class {int(np.argmin(counts))}")
+    order = np.argsort(test_cls, kind="stable")
+    by_class = np.zeros((n_classes, counts.max()), dtype=np.int64)
+    offsets = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    for c in range(n_classes):
+        by_class[c, : counts[c]] = order[offsets[c] : offsets[c] + counts[c]]
+    return counts, by_class
+
+
+def fixation_classes(axes, fixation_mm=None):
+    """The fixation point as a class per axis; by default abp's `default_fixation`
+    (half the first axis, a quarter of the second)."""
+    if fixation_mm is None:
+        fixation_mm = [ax[1] + (0.25 if a == 1 else 0.5) * ax[2] * ax[3] for a, ax in enumerate(axes)]
+    return [
+        min(max(int(np.floor((v - ax[1]) / ax[2] + 1e-9)), 0), ax[3] - 1)
+        for v, ax in zip(fixation_mm, axes)
+    ]
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("dataset")
@@ -234,23 +258,8 @@ def main():
     lik = likelihood_rows(test_taps, log_table, lo, scale, args.bins)
     t_lik = time.perf_counter()
 
-    counts = np.bincount(test_cls, minlength=n_classes)
-    if (counts == 0).any():
-        sys.exit(f"{args.dataset}: the test split misses joint class {int(np.argmin(counts))}")
-    order = np.argsort(test_cls, kind="stable")
-    by_class = np.zeros((n_classes, counts.max()), dtype=np.int64)
-    offsets = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    for c in range(n_classes):
-        by_class[c, : counts[c]] = order[offsets[c] : offsets[c] + counts[c]]
-    # Default fixation point (abp's `default_fixation`): half the first axis, a quarter of the second.
-    if args.fixation is None:
-        fixation_mm = [ax[1] + (0.25 if a == 1 else 0.5) * ax[2] * ax[3] for a, ax in enumerate(axes)]
-    else:
-        fixation_mm = args.fixation
-    fixation = [
-        min(max(int(np.floor((v - ax[1]) / ax[2] + 1e-9)), 0), ax[3] - 1)
-        for v, ax in zip(fixation_mm, axes)
-    ]
+    counts, by_class = replay_index(test_cls, n_classes, args.dataset)
+    fixation = fixation_classes(axes, args.fixation)
     rng = np.random.default_rng(args.seed)
     results = []
     theta_id = sorted(set(args.theta_id))

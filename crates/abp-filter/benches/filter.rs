@@ -180,97 +180,41 @@ fn contact_benches(c: &mut Criterion) {
     // contact's move shifted in by this contact's update (one set of passes),
     // the identity marginal (stop decisions), the location marginal (the
     // policy's move).
-    let mut loc = vec![0.0; s.n_loc()];
-    let mut id = vec![0.0; s.n_id()];
-    let mut fused = |belief: &mut Belief, flip: &mut bool| {
-        *flip = !*flip;
-        let moved = if *flip { &mv } else { &back };
-        if belief
-            .update_checked_after_shift(moved, table.row(next_row()).unwrap())
-            .is_err()
-        {
-            belief.reset();
-        }
-        belief.identity_marginal_into(&mut id).unwrap();
-        belief.location_marginal_into(&mut loc).unwrap();
-        (id[0], loc[0])
-    };
-    let (mut belief, mut flip) = (Belief::uniform(&s), false);
-    belief.update_checked(table.row(0).unwrap()).unwrap();
+    let (outer, outer_back) = (&mv, &back);
+    let mut contact = LoopContact::new(&s);
     g.bench_function("loop_contact", |b| {
-        b.iter(|| black_box(fused(&mut belief, &mut flip)))
+        b.iter(|| black_box(contact.run(Some((outer, outer_back)), table.row(next_row()).unwrap())))
     });
     // The same contact after a diagonal move: a move along the last axis
     // is written row by row (20 runs), not as one copy.
     let diagonal = ClassMove::new(&[1, 1]).unwrap();
     let diagonal_back = diagonal.reversed();
-    let (mut belief, mut flip) = (Belief::uniform(&s), false);
-    belief.update_checked(table.row(0).unwrap()).unwrap();
+    let mut contact = LoopContact::new(&s);
     g.bench_function("loop_contact_diagonal", |b| {
         b.iter(|| {
-            flip = !flip;
-            let moved = if flip { &diagonal } else { &diagonal_back };
-            if belief
-                .update_checked_after_shift(moved, table.row(next_row()).unwrap())
-                .is_err()
-            {
-                belief.reset();
-            }
-            belief.identity_marginal_into(&mut id).unwrap();
-            belief.location_marginal_into(&mut loc).unwrap();
-            black_box((id[0], loc[0]))
+            let row = table.row(next_row()).unwrap();
+            black_box(contact.run(Some((&diagonal, &diagonal_back)), row))
         })
     });
     // A contact that follows no move (77 % of the default sweep's contacts).
-    let mut belief = Belief::uniform(&s);
+    let mut contact = LoopContact::new(&s);
     g.bench_function("loop_contact_no_move", |b| {
-        b.iter(|| {
-            if belief
-                .update_checked(table.row(next_row()).unwrap())
-                .is_err()
-            {
-                belief.reset();
-            }
-            belief.identity_marginal_into(&mut id).unwrap();
-            belief.location_marginal_into(&mut loc).unwrap();
-            black_box((id[0], loc[0]))
-        })
+        b.iter(|| black_box(contact.run(None, table.row(next_row()).unwrap())))
     });
     // The contact's arithmetic alone: its rows come from eight rows that stay in
     // the cache, so what is left is the work on the belief.
-    let (mut belief, mut flip) = (Belief::uniform(&s), false);
-    belief.update_checked(table.row(0).unwrap()).unwrap();
     let mut cached = 0;
+    let mut cached_row = || {
+        cached = (cached + 1) % 8;
+        table.row(5_000 + 10 * cached).unwrap()
+    };
+    let mut contact = LoopContact::new(&s);
     g.bench_function("loop_contact_cached_rows", |b| {
-        b.iter(|| {
-            cached = (cached + 1) % 8;
-            flip = !flip;
-            let moved = if flip { &mv } else { &back };
-            if belief
-                .update_checked_after_shift(moved, table.row(5_000 + 10 * cached).unwrap())
-                .is_err()
-            {
-                belief.reset();
-            }
-            belief.identity_marginal_into(&mut id).unwrap();
-            belief.location_marginal_into(&mut loc).unwrap();
-            black_box((id[0], loc[0]))
-        })
+        b.iter(|| black_box(contact.run(Some((outer, outer_back)), cached_row())))
     });
-    let mut belief = Belief::uniform(&s);
+    let mut contact = LoopContact::new(&s);
     g.bench_function("loop_contact_no_move_cached_rows", |b| {
-        b.iter(|| {
-            cached = (cached + 1) % 8;
-            if belief
-                .update_checked(table.row(5_000 + 10 * cached).unwrap())
-                .is_err()
-            {
-                belief.reset();
-            }
-            belief.identity_marginal_into(&mut id).unwrap();
-            belief.location_marginal_into(&mut loc).unwrap();
-            black_box((id[0], loc[0]))
-        })
+        b.iter(|| black_box(contact.run(None, cached_row())))
     });
     // The bandwidth bound: the rows read in table order (the hardware prefetcher
     // streams them), one row per iteration, so the time is 4 KB over one core's
@@ -283,6 +227,50 @@ fn contact_benches(c: &mut Criterion) {
         })
     });
     g.finish();
+}
+
+/// Exactly `abp_loop::run_episode`'s filter work per contact: the last
+/// contact's move (alternating with its reverse) shifted in by this contact's
+/// update (one set of passes), the identity marginal (stop decisions), the
+/// location marginal (the policy's move).
+struct LoopContact {
+    belief: Belief,
+    id: Vec<f64>,
+    loc: Vec<f64>,
+    flip: bool,
+}
+
+impl LoopContact {
+    fn new(s: &abp_core::ClassSpace) -> Self {
+        Self {
+            belief: Belief::uniform(s),
+            id: vec![0.0; s.n_id()],
+            loc: vec![0.0; s.n_loc()],
+            flip: false,
+        }
+    }
+
+    /// One contact with `row`, after `moves.0` and `moves.1` in turn (or no move).
+    fn run(
+        &mut self,
+        moves: Option<(&ClassMove, &ClassMove)>,
+        row: abp_filter::CheckedRow<'_>,
+    ) -> (f64, f64) {
+        let updated = match moves {
+            Some((there, back)) => {
+                self.flip = !self.flip;
+                let moved = if self.flip { there } else { back };
+                self.belief.update_checked_after_shift(moved, row)
+            }
+            None => self.belief.update_checked(row),
+        };
+        if updated.is_err() {
+            self.belief.reset();
+        }
+        self.belief.identity_marginal_into(&mut self.id).unwrap();
+        self.belief.location_marginal_into(&mut self.loc).unwrap();
+        (self.id[0], self.loc[0])
+    }
 }
 
 /// Sum of `xs` in 16 independent lanes, so reading it waits on memory, not on

@@ -141,6 +141,11 @@ impl Belief {
     /// is zero or underflows ([`FilterError::DegenerateBelief`]).
     pub fn update_checked(&mut self, row: CheckedRow<'_>) -> Result<f64> {
         self.check_row("likelihood row", row.0.len())?;
+        self.weigh_checked_row(row)
+    }
+
+    /// [`Belief::update_checked`] on a row of the belief's length.
+    fn weigh_checked_row(&mut self, row: CheckedRow<'_>) -> Result<f64> {
         let total = kernel::weigh_linear_f32(&self.probs, row.0, &mut self.scratch);
         self.commit_scratch(total, true)?;
         Ok(total.ln())
@@ -165,7 +170,7 @@ impl Belief {
         self.check_row("likelihood row", row.0.len())?;
         self.check_move(mv)?;
         if mv.is_zero() {
-            return self.update_checked(row);
+            return self.weigh_checked_row(row);
         }
         let total = self.weigh_shifted(mv, row.0, f64::from, kernel::touch_lines)?;
         Ok(total.ln())

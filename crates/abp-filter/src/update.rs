@@ -22,6 +22,11 @@ impl Belief {
     /// ([`FilterError::DegenerateBelief`]).
     pub fn update_log(&mut self, log_lik: &[f64]) -> Result<f64> {
         let max = self.check_log_row(log_lik)?;
+        self.weigh_log_row(log_lik, max)
+    }
+
+    /// [`Belief::update_log`] on a row already checked, whose maximum is `max`.
+    fn weigh_log_row(&mut self, log_lik: &[f64], max: f64) -> Result<f64> {
         let total = kernel::weigh_log(&self.probs, log_lik, max, &mut self.scratch);
         self.commit_scratch(total, true)?;
         Ok(total.ln() + max)
@@ -42,6 +47,11 @@ impl Belief {
     /// normaliser never exceeds the row maximum, so any finite row is safe.
     pub fn update_lik(&mut self, lik: &[f64]) -> Result<f64> {
         self.check_lik_row(lik)?;
+        self.weigh_lik_row(lik)
+    }
+
+    /// [`Belief::update_lik`] on a row already checked.
+    fn weigh_lik_row(&mut self, lik: &[f64]) -> Result<f64> {
         let total = kernel::weigh_linear(&self.probs, lik, &mut self.scratch);
         self.commit_scratch(total, true)?;
         Ok(total.ln())
@@ -59,7 +69,7 @@ impl Belief {
         let max = self.check_log_row(log_lik)?;
         self.check_move(mv)?;
         if mv.is_zero() {
-            return self.update_log(log_lik);
+            return self.weigh_log_row(log_lik, max);
         }
         let total = self.weigh_shifted(mv, log_lik, |l| exp_nonpos(l - max), |_| {})?;
         Ok(total.ln() + max)
@@ -77,7 +87,7 @@ impl Belief {
         self.check_lik_row(lik)?;
         self.check_move(mv)?;
         if mv.is_zero() {
-            return self.update_lik(lik);
+            return self.weigh_lik_row(lik);
         }
         let total = self.weigh_shifted(mv, lik, |l| l, |_| {})?;
         Ok(total.ln())
