@@ -26,7 +26,8 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 GROUP = os.path.join(ROOT, "target", "criterion", "contact_1000")
 BOUND = "read_row_only"
-CONTACTS = ["loop_contact", "loop_contact_no_move", "loop_contact_diagonal"]
+CONTACTS = ["loop_contact", "loop_contact_no_move", "loop_contact_no_move_prefetched",
+            "loop_contact_diagonal"]
 ORDER = [
     "stream_row",
     BOUND,
@@ -37,10 +38,10 @@ ORDER = [
 
 
 def one_run(args):
-    flags = ["--bench", "contact_1000/", "--warm-up-time", "1",
+    flags = ["contact_1000/", "--warm-up-time", "1",
              "--measurement-time", str(args.measurement_time), "--noplot"]
     if args.binary:
-        cmd = [args.binary, *flags]
+        cmd = [args.binary, "--bench", *flags]
     else:
         cmd = ["cargo", "bench", "-q", "-p", "abp-filter", "--bench", "filter", "--", *flags]
     try:

@@ -201,6 +201,17 @@ fn contact_benches(c: &mut Criterion) {
     g.bench_function("loop_contact_no_move", |b| {
         b.iter(|| black_box(contact.run(None, table.row(next_row()).unwrap())))
     });
+    // The same with the next row prefetched one contact ahead, as the replay
+    // environment does for a contact that follows no move.
+    let mut contact = LoopContact::new(&s);
+    let mut ahead = next_row();
+    g.bench_function("loop_contact_no_move_prefetched", |b| {
+        b.iter(|| {
+            let now = std::mem::replace(&mut ahead, next_row());
+            table.prefetch_row(ahead);
+            black_box(contact.run(None, table.row(now).unwrap()))
+        })
+    });
     // The contact's arithmetic alone: its rows come from eight rows that stay in
     // the cache, so what is left is the work on the belief.
     let mut cached = 0;

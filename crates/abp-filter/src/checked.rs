@@ -115,6 +115,17 @@ impl LikelihoodRows {
         Ok(Self { cols, data })
     }
 
+    /// Asks the caches for row `t` ahead of its use (nothing past the last
+    /// row). A replay table larger than the last-level cache serves each row
+    /// from memory; a row asked for one contact ahead (the replay knows the
+    /// next recorded contact before the current update) is on its way while
+    /// the current contact is computed. A hint only: no value changes.
+    pub fn prefetch_row(&self, t: usize) {
+        if let Some(row) = self.row(t) {
+            crate::prefetch::prefetch_lines(row.0);
+        }
+    }
+
     /// Number of rows.
     pub fn rows(&self) -> usize {
         self.data.len() / self.cols
@@ -125,10 +136,12 @@ impl LikelihoodRows {
         self.cols
     }
 
-    /// Row `t`, or `None` past the last row.
+    /// Row `t`, or `None` past the last row (any `t`: an index so large that
+    /// its offset overflows is past the last row too, not a wrapped-around one).
     pub fn row(&self, t: usize) -> Option<CheckedRow<'_>> {
+        let start = t.checked_mul(self.cols)?;
         self.data
-            .get(t * self.cols..(t + 1) * self.cols)
+            .get(start..start.checked_add(self.cols)?)
             .map(CheckedRow)
     }
 }
@@ -186,6 +199,25 @@ mod tests {
 
     fn space() -> ClassSpace {
         abp_testkit::grid_space(&[4], &["a", "b", "c"])
+    }
+
+    #[test]
+    fn prefetching_changes_nothing_and_ignores_rows_past_the_end() {
+        let table = LikelihoodRows::new(3, vec![0.5, 1.0, 0.25, 2.0, 0.0, 1.0]).unwrap();
+        let before = table.clone();
+        for t in [0, 1, 2, 99, usize::MAX / 2 + 1, usize::MAX] {
+            table.prefetch_row(t);
+        }
+        assert_eq!(table, before);
+        // Offsets that overflow are past the end, not wrapped round to row 0
+        // (2^63 * 2 wraps to 0 in release arithmetic).
+        let two = LikelihoodRows::new(2, vec![1.0; 4]).unwrap();
+        assert!(two.row(usize::MAX / 2 + 1).is_none());
+        assert!(two.row(usize::MAX).is_none());
+        assert!(two.row(1).is_some() && two.row(2).is_none());
+        let empty = LikelihoodRows::new(3, vec![]).unwrap();
+        empty.prefetch_row(0);
+        assert_eq!(empty.rows(), 0);
     }
 
     #[test]

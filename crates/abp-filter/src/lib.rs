@@ -9,6 +9,7 @@ mod kernel;
 #[cfg(test)]
 mod kernel_props;
 mod marginal;
+mod prefetch;
 mod shift;
 mod simd;
 mod update;

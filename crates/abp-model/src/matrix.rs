@@ -55,6 +55,12 @@ impl LikelihoodMatrix {
     /// # Panics
     /// If `t >= rows()`.
     pub fn row(&self, t: usize) -> &[f64] {
+        // Checked first: in release arithmetic a huge `t` would wrap round to a real row.
+        assert!(
+            t < self.rows,
+            "row {t} of a {}-row likelihood matrix",
+            self.rows
+        );
         &self.data[t * self.cols..(t + 1) * self.cols]
     }
 
@@ -171,5 +177,24 @@ impl HistogramModel {
                 .enumerate()
                 .try_for_each(|item| run(item, &mut scratch))
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::LikelihoodMatrix;
+
+    #[test]
+    fn rows_are_rows_and_the_last_row_is_the_last() {
+        let m = LikelihoodMatrix::new(2, 2, vec![0.0, -1.0, -2.0, -3.0]).unwrap();
+        assert_eq!(m.row(1), &[-2.0, -3.0]);
+    }
+
+    /// 2^63 * 2 wraps to 0 in release arithmetic: without the check this would be row 0.
+    #[test]
+    #[should_panic(expected = "row 9223372036854775808 of a 2-row likelihood matrix")]
+    fn a_row_index_whose_offset_overflows_is_past_the_end() {
+        let m = LikelihoodMatrix::new(2, 2, vec![0.0; 4]).unwrap();
+        let _ = m.row(usize::MAX / 2 + 1);
     }
 }
