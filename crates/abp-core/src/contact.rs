@@ -289,7 +289,16 @@ impl ContactSet {
     }
 
     /// Contact `t`.
+    ///
+    /// # Panics
+    /// If `t >= len()` (checked first: in release arithmetic the offset of a
+    /// huge `t` would wrap round to a real contact).
     pub fn contact(&self, t: usize) -> ContactRef<'_> {
+        assert!(
+            t < self.len(),
+            "contact {t} of a {}-contact set",
+            self.len()
+        );
         let per = self.samples * self.channels;
         ContactRef {
             samples: self.samples,
@@ -379,6 +388,16 @@ mod tests {
             let b = ContactSet::new(2, 3, values, classes);
             prop_assert_eq!(format!("{a:?}"), format!("{b:?}"));
         }
+    }
+
+    /// `2^63 * 2` wraps to 0 in release arithmetic: without the check this
+    /// would be contact 0.
+    #[test]
+    #[should_panic(expected = "contact 9223372036854775808 of a 2-contact set")]
+    fn a_contact_index_whose_offset_overflows_is_past_the_end() {
+        let set = ContactSet::new(1, 2, vec![0.0; 4], vec![JointClass(0); 2]).unwrap();
+        assert_eq!(set.contact(1).values().len(), 2);
+        let _ = set.contact(usize::MAX / 2 + 1);
     }
 
     #[test]
