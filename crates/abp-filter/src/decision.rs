@@ -30,7 +30,12 @@ pub fn move_decision(location_marginal: &[f64], theta_loc: f64) -> Option<usize>
 }
 
 fn threshold_argmax(marginal: &[f64], theta: f64) -> Option<usize> {
-    let (index, max) = kernel::argmax(marginal);
+    fires(kernel::argmax(marginal), theta)
+}
+
+/// The threshold rule of [P000 Eqs. 7-8] on a marginal's MAP index and its
+/// value: `Some(index)` iff `max > theta`.
+pub(crate) fn fires((index, max): (usize, f64), theta: f64) -> Option<usize> {
     (max > theta).then_some(index)
 }
 

@@ -178,6 +178,9 @@ pub(crate) struct Marginals {
     pub(crate) identity: Vec<f64>,
     /// `argmax_l` of `location`.
     pub(crate) map_location: usize,
+    /// `location[map_location]`, the largest location marginal (the move
+    /// decision of [P000 Eq. 8] compares it with `theta_loc`).
+    pub(crate) max_location: f64,
     /// `argmax_i` of `identity`.
     pub(crate) map_identity: usize,
 }
@@ -188,6 +191,7 @@ impl Marginals {
             location: vec![0.0; n_loc],
             identity: vec![0.0; n_id],
             map_location: 0,
+            max_location: f64::NEG_INFINITY,
             map_identity: 0,
         }
     }
@@ -246,7 +250,7 @@ fn scale_marg_n<const N: usize, const M: usize>(xs: &mut [f64], factor: f64, m: 
     }
     m.identity.copy_from_slice(&combine::<N, M>(&part));
     location_rows::<N>(xs, &mut m.location);
-    m.map_location = argmax(&m.location).0;
+    (m.map_location, m.max_location) = argmax(&m.location);
 }
 
 /// `out[l] = sum_i rows[l * N + i]`, each over `i` ascending from 0 [P000 Eq. 5].
@@ -293,7 +297,7 @@ fn scale_marg_any(xs: &mut [f64], factor: f64, m: &mut Marginals) {
             best = (l, s);
         }
     }
-    m.map_location = best.0;
+    (m.map_location, m.max_location) = best;
 }
 
 /// `out[i] = sum_l xs[l * N_id + i]` with `N_id = out.len()`: the identity

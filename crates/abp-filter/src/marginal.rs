@@ -58,11 +58,27 @@ impl Belief {
     /// MAP flat location `argmax_l P(x_l | z_{1:t})` [P000 Eq. 8];
     /// ties go to the lowest index. No allocation.
     pub fn map_location(&self) -> usize {
+        self.map_location_and_max().0
+    }
+
+    /// The move decision of [P000 Eq. 8] on this belief's location marginal:
+    /// `Some(x_loc)` iff `max_l P(x_l | z_{1:t}) > theta_loc`, the same as
+    /// [`crate::move_decision`] on [`Belief::location_marginal`], without
+    /// copying the marginal. After a Bayes update its MAP location and
+    /// maximum were found in the update's normalisation pass, so a policy
+    /// that decides at every contact pays nothing more.
+    pub fn move_decision(&self, theta_loc: f64) -> Option<usize> {
+        crate::decision::fires(self.map_location_and_max(), theta_loc)
+    }
+
+    /// `argmax_l` of the location marginal and its value (ties to the lowest
+    /// index): [`kernel::argmax`] of [`Belief::location_marginal`].
+    fn map_location_and_max(&self) -> (usize, f64) {
         if self.marginals_valid {
-            return self.marginals.map_location;
+            return (self.marginals.map_location, self.marginals.max_location);
         }
         if self.n_id == 1 {
-            return kernel::argmax(&self.probs).0;
+            return kernel::argmax(&self.probs);
         }
         let mut best = (0, f64::NEG_INFINITY);
         // Location sums in stack blocks: no allocation, one pass.
@@ -74,7 +90,7 @@ impl Belief {
                 best = (b * 64 + l, m);
             }
         }
-        best.0
+        best
     }
 
     /// MAP identity `argmax_i P(w_i | z_{1:t})` [P000 Eq. 7];

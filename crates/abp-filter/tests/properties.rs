@@ -134,7 +134,8 @@ proptest! {
     /// of update and after shifts (where they are recomputed): the location
     /// marginal bit for bit (same order), the identity marginal within 1e-12
     /// (summed in interleaved partial sums), the MAP indices exactly the first
-    /// maxima of the filter's own marginals and maxima of the naive ones.
+    /// maxima of the filter's own marginals and maxima of the naive ones, and
+    /// `Belief::move_decision` the decision on the location marginal.
     #[test]
     fn fused_marginals_equal_the_unfused_loops((s, rows, moves) in wide_case(5)) {
         let mut b = Belief::uniform(&s);
@@ -149,6 +150,14 @@ proptest! {
             let first_max = own.iter().position(|&v| v == max(&own)).unwrap();
             prop_assert_eq!(b.map_identity(), first_max);
             prop_assert!((id[b.map_identity()] - max(&id)).abs() < TOL);
+            // The belief's own move decision (its cached MAP location and maximum
+            // after an update) is the decision on its location marginal, also at
+            // a threshold equal to the maximum, where it must not fire.
+            let own_loc = b.location_marginal();
+            let top = max(&own_loc);
+            for theta in [0.0, 0.5, 1.0, top, top * (1.0 - 1e-12), f64::NAN] {
+                prop_assert_eq!(b.move_decision(theta), move_decision(&own_loc, theta), "theta {}", theta);
+            }
             Ok(())
         };
         for (k, (row, mv)) in rows.iter().zip(&moves).enumerate() {

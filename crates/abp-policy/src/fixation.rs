@@ -2,7 +2,7 @@
 //! threshold `theta_loc` [P000 Eq. 8].
 
 use abp_core::{ClassMove, LocationGrid, MAX_AXES};
-use abp_filter::{Belief, move_decision};
+use abp_filter::Belief;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -126,8 +126,6 @@ impl ValidFixation {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FixationPoint {
     valid: ValidFixation,
-    /// Location marginal buffer, length `N_loc`.
-    marginal: Vec<f64>,
 }
 
 impl FixationPoint {
@@ -138,10 +136,7 @@ impl FixationPoint {
 
     /// Builds the policy from checked parameters.
     pub fn from_valid(valid: ValidFixation) -> Self {
-        Self {
-            marginal: vec![0.0; valid.n_loc],
-            valid,
-        }
+        Self { valid }
     }
 
     /// The checked parameters.
@@ -161,8 +156,7 @@ impl FixationPoint {
         if self.valid.theta_loc >= 1.0 {
             return Ok(None);
         }
-        belief.location_marginal_into(&mut self.marginal)?;
-        Ok(move_decision(&self.marginal, self.valid.theta_loc))
+        Ok(belief.move_decision(self.valid.theta_loc))
     }
 
     /// The move from flat location `from` to the per-axis classes `to`.

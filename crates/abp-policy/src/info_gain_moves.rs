@@ -3,7 +3,7 @@
 //! uncertainty, with the belief shifted by each candidate move [P000 Eq. 10].
 
 use abp_core::{ClassMove, ClassSpace, LocationGrid, MAX_AXES};
-use abp_filter::{Belief, move_decision};
+use abp_filter::Belief;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -222,8 +222,6 @@ pub struct InfoGainMoves {
     n_id: usize,
     /// Scratch belief for the shifted candidates.
     shifted: Belief,
-    /// Location marginal buffer.
-    marginal: Vec<f64>,
     /// (move, expected objective) per candidate of the latest decision.
     scores: Vec<(ClassMove, f64)>,
 }
@@ -272,7 +270,6 @@ impl InfoGainMoves {
         Ok(Self {
             scorer: Scorer::new(valid.info, space.identity(), space.len()),
             scores: Vec::with_capacity(valid.targets.len() + 1),
-            marginal: vec![0.0; space.n_loc()],
             n_id: space.n_id(),
             shifted,
             predictor,
@@ -361,8 +358,7 @@ impl Policy for InfoGainMoves {
         if self.valid.theta_loc >= 1.0 {
             return Ok(zero);
         }
-        belief.location_marginal_into(&mut self.marginal)?;
-        let Some(map) = move_decision(&self.marginal, self.valid.theta_loc) else {
+        let Some(map) = belief.move_decision(self.valid.theta_loc) else {
             return Ok(zero);
         };
         let mut best = (zero, f64::INFINITY);
