@@ -185,7 +185,7 @@ impl Belief {
         if mv.is_zero() {
             return self.weigh_checked_row(row);
         }
-        let total = self.weigh_shifted(mv, row.0, f64::from, kernel::touch_lines)?;
+        let total = self.weigh_shifted(mv, row.0, f64::from, crate::prefetch::prefetch_lines)?;
         Ok(total.ln())
     }
 }

@@ -129,29 +129,19 @@ pub(crate) fn weigh_linear(prior: &[f64], lik: &[f64], out: &mut [f64]) -> f64 {
 /// `out` (by [`sum`]).
 ///
 /// The row usually comes from a table larger than the cache (a replayed
-/// contact), so one entry of each of its 64-byte lines is loaded first: all its
-/// cache misses are then in flight at once instead of as far ahead as the
-/// out-of-order window reaches into the multiply loop.
+/// contact), so every one of its 64-byte lines is asked for first
+/// ([`crate::prefetch::prefetch_lines`]): all its cache misses are then in
+/// flight at once instead of as far ahead as the out-of-order window reaches
+/// into the multiply loop (a random 4 KB row read 305-373 ns with the lines
+/// prefetched first, 364-453 ns without, 319-402 ns with one load per line
+/// first; docs/performance.md, session 11).
 pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f64 {
+    crate::prefetch::prefetch_lines(lik);
     dispatch(
         #[inline(always)]
-        || {
-            touch_lines(lik);
-            weigh(prior, lik, out, f64::from);
-        },
+        || weigh(prior, lik, out, f64::from),
     );
     sum(out)
-}
-
-/// Loads one entry per 64-byte line of `xs` (a software prefetch in safe code:
-/// the loads are independent, only their sum waits on them).
-#[inline(always)]
-pub(crate) fn touch_lines(xs: &[f32]) {
-    let mut any = 0.0f32;
-    for &x in xs.iter().step_by(16) {
-        any += x;
-    }
-    std::hint::black_box(any);
 }
 
 /// The product of [P000 Eq. 3] for [`weigh_linear`] and [`weigh_linear_f32`]

@@ -1,5 +1,7 @@
 //! Cache hints for the replayed likelihood rows: a row asked for ahead of its
-//! use comes from memory while the current contact is computed.
+//! use comes from memory while the current contact is computed, and a row
+//! asked for whole at the start of its own update has all its cache misses in
+//! flight at once.
 
 /// Prefetches every 64-byte cache line of `xs` into the first-level cache
 /// (`prefetcht0` on x86_64; nothing elsewhere).

@@ -72,8 +72,9 @@ impl Belief {
     /// normaliser of the update as [P000 Eq. 4] defines it, `T = U / S`, is the
     /// one of shifting and then updating (up to rounding).
     ///
-    /// `row` and `mv` must have been checked against the belief. With `touch`
-    /// the row's cache lines are loaded first (a replayed row from memory).
+    /// `row` and `mv` must have been checked against the belief. `touch` is
+    /// given the row first (a replayed row from memory has its cache lines
+    /// asked for: [`crate::prefetch::prefetch_lines`]).
     ///
     /// Errors with [`FilterError::DegenerateBelief`] (belief unchanged, the
     /// shift not applied either) when `T` or `U` is zero, subnormal or not finite.
