@@ -63,16 +63,22 @@ impl pulp::WithSimd for Sum<'_> {
                 *a = simd.add_f64s(*a, x);
             }
         }
-        // Fold the 32 lanes pairwise (16, 8, 4, 2, 1 apart), then add the tail in order.
-        let mut width = LANES / 2;
-        while width > 0 {
-            for k in 0..width {
-                lanes[k] += lanes[k + width];
-            }
-            width /= 2;
-        }
-        lanes[0] + tail.iter().sum::<f64>()
+        fold_lanes(lanes, tail)
     }
+}
+
+/// The end of [`sum`]: its [`LANES`] lane sums folded pairwise (16, 8, 4, 2,
+/// 1 apart), then the tail added in order.
+#[inline(always)]
+fn fold_lanes(mut lanes: [f64; LANES], tail: &[f64]) -> f64 {
+    let mut width = LANES / 2;
+    while width > 0 {
+        for k in 0..width {
+            lanes[k] += lanes[k + width];
+        }
+        width /= 2;
+    }
+    lanes[0] + tail.iter().sum::<f64>()
 }
 
 /// Multiplies every entry of `xs` by `factor`.
@@ -135,13 +141,53 @@ pub(crate) fn weigh_linear(prior: &[f64], lik: &[f64], out: &mut [f64]) -> f64 {
 /// into the multiply loop (a random 4 KB row read 305-373 ns with the lines
 /// prefetched first, 364-453 ns without, 319-402 ns with one load per line
 /// first; docs/performance.md, session 11).
+///
+/// The product and its sum are one pass: each 32-entry chunk of products is
+/// stored and added to [`sum`]'s lane sums while still in registers, in
+/// [`sum`]'s order (the same bits as [`weigh`] and then [`sum`], tested), so
+/// the normalisation that waits for the sum starts as soon as the last
+/// product is made.
 pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f64 {
     crate::prefetch::prefetch_lines(lik);
-    dispatch(
-        #[inline(always)]
-        || weigh(prior, lik, out, f64::from),
-    );
-    sum(out)
+    crate::simd::dispatch_widen(WeighSum { prior, lik, out })
+}
+
+/// [`weigh_linear_f32`]'s pass.
+struct WeighSum<'a> {
+    prior: &'a [f64],
+    lik: &'a [f32],
+    out: &'a mut [f64],
+}
+
+impl crate::simd::WidenOp for WeighSum<'_> {
+    type Output = f64;
+
+    #[inline(always)]
+    fn run<S: crate::simd::Widen>(self, simd: S) -> f64 {
+        const {
+            assert!(
+                LANES.is_multiple_of(S::F64_LANES),
+                "whole vectors per chunk"
+            )
+        };
+        let n = self.out.len().min(self.prior.len()).min(self.lik.len());
+        let (prior, lik, out) = (&self.prior[..n], &self.lik[..n], &mut self.out[..n]);
+        let (out_chunks, out_tail) = out.as_chunks_mut::<LANES>();
+        let (prior_chunks, prior_tail) = prior.as_chunks::<LANES>();
+        let (lik_chunks, lik_tail) = lik.as_chunks::<LANES>();
+        let mut lanes = [0.0; LANES];
+        let (acc, _) = S::as_mut_simd_f64s(&mut lanes);
+        for ((o, p), l) in out_chunks.iter_mut().zip(prior_chunks).zip(lik_chunks) {
+            let (o, _) = S::as_mut_simd_f64s(o);
+            let (p, _) = S::as_simd_f64s(p);
+            for (j, ((a, o), &p)) in acc.iter_mut().zip(o).zip(p).enumerate() {
+                *o = simd.mul_f64s(p, simd.widen(&l[j * S::F64_LANES..]));
+                *a = simd.add_f64s(*a, *o);
+            }
+        }
+        weigh(prior_tail, lik_tail, out_tail, f64::from);
+        fold_lanes(lanes, out_tail)
+    }
 }
 
 /// The product of [P000 Eq. 3] for [`weigh_linear`] and [`weigh_linear_f32`]

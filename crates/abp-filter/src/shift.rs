@@ -72,7 +72,7 @@ impl Belief {
     /// normaliser of the update as [P000 Eq. 4] defines it, `T = U / S`, is the
     /// one of shifting and then updating (up to rounding).
     ///
-    /// `row` and `mv` must have been checked against the belief. `touch` is
+    /// `row` and `mv` must have been checked against the belief. `prefetch` is
     /// given the row first (a replayed row from memory has its cache lines
     /// asked for: [`crate::prefetch::prefetch_lines`]).
     ///
@@ -83,7 +83,7 @@ impl Belief {
         mv: &ClassMove,
         row: &[T],
         wide: impl Fn(T) -> f64 + Copy,
-        touch: impl Fn(&[T]) + Copy,
+        prefetch: impl Fn(&[T]) + Copy,
     ) -> Result<f64> {
         debug_assert!(!mv.is_zero() && mv.n_axes() == self.n_axes);
         debug_assert_eq!(row.len(), self.probs.len());
@@ -96,7 +96,7 @@ impl Belief {
         let shifted_mass = crate::simd::dispatch(
             #[inline(always)]
             || {
-                touch(row);
+                prefetch(row);
                 let mut runs = Runs::new(Weighed {
                     src: probs,
                     row,
