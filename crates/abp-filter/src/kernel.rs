@@ -152,6 +152,23 @@ pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f
     crate::simd::dispatch_widen(WeighSum { prior, lik, out })
 }
 
+/// [`weigh_linear_f32`]'s pass compiled for the instruction set `simd`
+/// (AVX-512, AVX2 or baseline), whatever this CPU prefers: the tests check
+/// that each gives the bits of the two-pass reference.
+#[cfg(test)]
+pub(crate) fn weigh_linear_f32_on<S: crate::simd::Widen>(
+    simd: S,
+    prior: &[f64],
+    lik: &[f32],
+    out: &mut [f64],
+) -> f64 {
+    use crate::simd::WidenOp;
+    simd.vectorize(
+        #[inline(always)]
+        || WeighSum { prior, lik, out }.run(simd),
+    )
+}
+
 /// [`weigh_linear_f32`]'s pass.
 struct WeighSum<'a> {
     prior: &'a [f64],

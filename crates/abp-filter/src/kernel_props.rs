@@ -61,6 +61,21 @@ proptest! {
         kernel::weigh(&prior, &row, &mut body, f64::from);
         let t = kernel::sum_body(&body);
         prop_assert_eq!((t.to_bits(), bits(&body)), (total.to_bits(), bits(&out)));
+        // Every instruction set this CPU has, not only the one dispatch picks.
+        let mut each = vec![0.0; prior.len()];
+        let t_scalar = kernel::weigh_linear_f32_on(pulp::Scalar::new(), &prior, &row, &mut each);
+        prop_assert_eq!((t_scalar.to_bits(), bits(&each)), (t.to_bits(), bits(&body)));
+        #[cfg(target_arch = "x86_64")]
+        {
+            if let Some(v3) = pulp::x86::V3::try_new() {
+                let t3 = kernel::weigh_linear_f32_on(v3, &prior, &row, &mut each);
+                prop_assert_eq!((t3.to_bits(), bits(&each)), (t.to_bits(), bits(&body)));
+            }
+            if let Some(v4) = pulp::x86::V4::try_new() {
+                let t4 = kernel::weigh_linear_f32_on(v4, &prior, &row, &mut each);
+                prop_assert_eq!((t4.to_bits(), bits(&each)), (t.to_bits(), bits(&body)));
+            }
+        }
         let total = kernel::weigh_linear(&prior, &wide, &mut out);
         prop_assert_eq!(bits(&out), bits(&want));
         prop_assert_eq!(total.to_bits(), t.to_bits());

@@ -5,7 +5,9 @@
 //! kernel inside `pulp::Arch::dispatch`, which compiles the (always inlined)
 //! body once per instruction set (AVX-512, AVX2, baseline) and picks one at run
 //! time, so LLVM vectorises the same loops 8 or 4 wide ([`crate::kernel`]'s
-//! 32-lane sum uses pulp's vector types directly, through the same dispatch).
+//! 32-lane sum uses pulp's vector types directly, through the same dispatch;
+//! [`dispatch_widen`] does the same for kernels that also need [`Widen`]'s
+//! `f32 -> f64` conversion).
 //! Each kernel keeps one summation order and Rust never reassociates
 //! floating-point operations nor contracts them into FMA, so every instruction
 //! set gives bit-identical results (tested against the undispatched bodies in
