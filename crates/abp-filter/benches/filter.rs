@@ -186,7 +186,7 @@ fn contact_benches(c: &mut Criterion) {
         b.iter(|| black_box(contact.run(Some((outer, outer_back)), table.row(next_row()).unwrap())))
     });
     // The same contact after a diagonal move: a move along the last axis
-    // is written row by row (20 runs), not as one copy.
+    // leaves a fill in every grid row (20 slabs of the shift), not two at most.
     let diagonal = ClassMove::new(&[1, 1]).unwrap();
     let diagonal_back = diagonal.reversed();
     let mut contact = LoopContact::new(&s);

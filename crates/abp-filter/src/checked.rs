@@ -166,8 +166,9 @@ impl Belief {
 
     /// [`Belief::shift`] by the executed move `mv` [P000 Eq. 10] and then
     /// [`Belief::update_checked`] with `row` [P000 Eqs. 3-4], in the passes of
-    /// the update alone (the shift's copy is the update's read and its
-    /// renormalisation is left to the update's): the belief and return value
+    /// the update alone (the shift is one translated copy into the update's
+    /// buffer, weighed there in place, and its renormalisation is left to the
+    /// update's): the belief and return value
     /// of the two calls up to rounding (the normalisers are summed in another
     /// order, so the last bits differ).
     ///
@@ -185,7 +186,12 @@ impl Belief {
         if mv.is_zero() {
             return self.weigh_checked_row(row);
         }
-        let total = self.weigh_shifted(mv, row.0, f64::from, crate::prefetch::prefetch_lines)?;
+        let total = self.weigh_shifted(
+            mv,
+            row.0,
+            crate::prefetch::prefetch_lines,
+            kernel::weigh_linear_f32_in_place,
+        )?;
         Ok(total.ln())
     }
 }

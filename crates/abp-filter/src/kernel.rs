@@ -149,16 +149,21 @@ pub(crate) fn weigh_linear(prior: &[f64], lik: &[f64], out: &mut [f64]) -> f64 {
 /// product is made.
 pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f64 {
     crate::prefetch::prefetch_lines(lik);
-    crate::simd::dispatch_widen(WeighSum { prior, lik, out })
+    crate::simd::dispatch_widen(WeighSum {
+        prior: Some(prior),
+        lik,
+        out,
+    })
 }
 
 /// [`weigh_linear_f32`]'s pass compiled for the instruction set `simd`
-/// (AVX-512, AVX2 or baseline), whatever this CPU prefers: the tests check
-/// that each gives the bits of the two-pass reference.
+/// (AVX-512, AVX2 or baseline), whatever this CPU prefers, from `prior` or
+/// (`None`) in place as [`weigh_linear_f32_in_place`]: the tests check that
+/// each gives the bits of the two-pass reference.
 #[cfg(test)]
 pub(crate) fn weigh_linear_f32_on<S: crate::simd::Widen>(
     simd: S,
-    prior: &[f64],
+    prior: Option<&[f64]>,
     lik: &[f32],
     out: &mut [f64],
 ) -> f64 {
@@ -171,7 +176,8 @@ pub(crate) fn weigh_linear_f32_on<S: crate::simd::Widen>(
 
 /// [`weigh_linear_f32`]'s pass.
 struct WeighSum<'a> {
-    prior: &'a [f64],
+    /// `None`: `out` holds the prior and is weighed in place.
+    prior: Option<&'a [f64]>,
     lik: &'a [f32],
     out: &'a mut [f64],
 }
@@ -187,22 +193,37 @@ impl crate::simd::WidenOp for WeighSum<'_> {
                 "whole vectors per chunk"
             )
         };
-        let n = self.out.len().min(self.prior.len()).min(self.lik.len());
-        let (prior, lik, out) = (&self.prior[..n], &self.lik[..n], &mut self.out[..n]);
+        let n = self.out.len().min(self.lik.len());
+        let n = self.prior.map_or(n, |p| n.min(p.len()));
+        let (lik, out) = (&self.lik[..n], &mut self.out[..n]);
         let (out_chunks, out_tail) = out.as_chunks_mut::<LANES>();
-        let (prior_chunks, prior_tail) = prior.as_chunks::<LANES>();
         let (lik_chunks, lik_tail) = lik.as_chunks::<LANES>();
         let mut lanes = [0.0; LANES];
         let (acc, _) = S::as_mut_simd_f64s(&mut lanes);
-        for ((o, p), l) in out_chunks.iter_mut().zip(prior_chunks).zip(lik_chunks) {
-            let (o, _) = S::as_mut_simd_f64s(o);
-            let (p, _) = S::as_simd_f64s(p);
-            for (j, ((a, o), &p)) in acc.iter_mut().zip(o).zip(p).enumerate() {
-                *o = simd.mul_f64s(p, simd.widen(&l[j * S::F64_LANES..]));
-                *a = simd.add_f64s(*a, *o);
+        match self.prior {
+            Some(prior) => {
+                let (prior_chunks, prior_tail) = prior[..n].as_chunks::<LANES>();
+                for ((o, p), l) in out_chunks.iter_mut().zip(prior_chunks).zip(lik_chunks) {
+                    let (o, _) = S::as_mut_simd_f64s(o);
+                    let (p, _) = S::as_simd_f64s(p);
+                    for (j, ((a, o), &p)) in acc.iter_mut().zip(o).zip(p).enumerate() {
+                        *o = simd.mul_f64s(p, simd.widen(&l[j * S::F64_LANES..]));
+                        *a = simd.add_f64s(*a, *o);
+                    }
+                }
+                weigh(prior_tail, lik_tail, out_tail, f64::from);
+            }
+            None => {
+                for (o, l) in out_chunks.iter_mut().zip(lik_chunks) {
+                    let (o, _) = S::as_mut_simd_f64s(o);
+                    for (j, (a, o)) in acc.iter_mut().zip(o).enumerate() {
+                        *o = simd.mul_f64s(*o, simd.widen(&l[j * S::F64_LANES..]));
+                        *a = simd.add_f64s(*a, *o);
+                    }
+                }
+                weigh_in_place(out_tail, lik_tail, f64::from);
             }
         }
-        weigh(prior_tail, lik_tail, out_tail, f64::from);
         fold_lanes(lanes, out_tail)
     }
 }
@@ -219,6 +240,40 @@ pub(crate) fn weigh<T: Copy>(prior: &[f64], lik: &[T], out: &mut [f64], wide: im
     for ((o, &p), &l) in out.iter_mut().zip(prior).zip(lik) {
         *o = p * wide(l);
     }
+}
+
+/// `xs[n] *= wide(lik[n])`: [`weigh`] with the prior in `xs` (the same bits).
+#[inline(always)]
+pub(crate) fn weigh_in_place<T: Copy>(xs: &mut [f64], lik: &[T], wide: impl Fn(T) -> f64) {
+    for (x, &l) in xs.iter_mut().zip(lik) {
+        *x *= wide(l);
+    }
+}
+
+/// `xs[n] *= wide(lik[n])`; returns the sum of `xs` (by [`sum`]): the
+/// product and normaliser of [P000 Eqs. 3-4] for a prior already in `xs` (a
+/// shifted belief).
+pub(crate) fn weigh_sum_in_place<T: Copy>(
+    xs: &mut [f64],
+    lik: &[T],
+    wide: impl Fn(T) -> f64,
+) -> f64 {
+    dispatch(
+        #[inline(always)]
+        || weigh_in_place(xs, lik, wide),
+    );
+    sum(xs)
+}
+
+/// [`weigh_linear_f32`] with the prior in `xs`, weighed in place: the same
+/// bits as [`weigh_sum_in_place`] in one pass (no prefetch: the caller asks
+/// for the row first).
+pub(crate) fn weigh_linear_f32_in_place(xs: &mut [f64], lik: &[f32]) -> f64 {
+    crate::simd::dispatch_widen(WeighSum {
+        prior: None,
+        lik,
+        out: xs,
+    })
 }
 
 /// Marginals of a location-major joint belief [P000 Eqs. 5-6] and their MAP

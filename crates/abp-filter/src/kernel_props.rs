@@ -35,6 +35,20 @@ fn bits(xs: &[f64]) -> Vec<u64> {
     xs.iter().map(|x| x.to_bits()).collect()
 }
 
+/// The bits of the total and the output of a weighing pass run from `prior`
+/// (`Some`) and in place (`None`, the prior copied into the output first).
+fn both_ways(
+    prior: &[f64],
+    pass: impl Fn(Option<&[f64]>, &mut [f64]) -> f64,
+) -> [(u64, Vec<u64>); 2] {
+    let mut out = vec![0.0; prior.len()];
+    let from_prior = pass(Some(prior), &mut out);
+    let from_prior = (from_prior.to_bits(), bits(&out));
+    out.copy_from_slice(prior);
+    let in_place = pass(None, &mut out);
+    [from_prior, (in_place.to_bits(), bits(&out))]
+}
+
 proptest! {
     #[test]
     fn sum_and_scale_match_the_reference(xs in entries(200), factor in 1e-3f64..1e3) {
@@ -61,19 +75,27 @@ proptest! {
         kernel::weigh(&prior, &row, &mut body, f64::from);
         let t = kernel::sum_body(&body);
         prop_assert_eq!((t.to_bits(), bits(&body)), (total.to_bits(), bits(&out)));
-        // Every instruction set this CPU has, not only the one dispatch picks.
-        let mut each = vec![0.0; prior.len()];
-        let t_scalar = kernel::weigh_linear_f32_on(pulp::Scalar::new(), &prior, &row, &mut each);
-        prop_assert_eq!((t_scalar.to_bits(), bits(&each)), (t.to_bits(), bits(&body)));
+        // In place (the prior in the output buffer, as after a shift), dispatched.
+        let mut each = prior.clone();
+        let t_in_place = kernel::weigh_linear_f32_in_place(&mut each, &row);
+        prop_assert_eq!((t_in_place.to_bits(), bits(&each)), (t.to_bits(), bits(&body)));
+        let mut each = prior.clone();
+        let t_in_place = kernel::weigh_sum_in_place(&mut each, &row, f64::from);
+        prop_assert_eq!((t_in_place.to_bits(), bits(&each)), (t.to_bits(), bits(&body)));
+        // Every instruction set this CPU has, not only the one dispatch picks,
+        // from the prior and in place.
+        let expect = [(t.to_bits(), bits(&body)), (t.to_bits(), bits(&body))];
+        let got = both_ways(&prior, |p, o| kernel::weigh_linear_f32_on(pulp::Scalar::new(), p, &row, o));
+        prop_assert_eq!(&got, &expect);
         #[cfg(target_arch = "x86_64")]
         {
             if let Some(v3) = pulp::x86::V3::try_new() {
-                let t3 = kernel::weigh_linear_f32_on(v3, &prior, &row, &mut each);
-                prop_assert_eq!((t3.to_bits(), bits(&each)), (t.to_bits(), bits(&body)));
+                let got = both_ways(&prior, |p, o| kernel::weigh_linear_f32_on(v3, p, &row, o));
+                prop_assert_eq!(&got, &expect);
             }
             if let Some(v4) = pulp::x86::V4::try_new() {
-                let t4 = kernel::weigh_linear_f32_on(v4, &prior, &row, &mut each);
-                prop_assert_eq!((t4.to_bits(), bits(&each)), (t.to_bits(), bits(&body)));
+                let got = both_ways(&prior, |p, o| kernel::weigh_linear_f32_on(v4, p, &row, o));
+                prop_assert_eq!(&got, &expect);
             }
         }
         let total = kernel::weigh_linear(&prior, &wide, &mut out);

@@ -39,14 +39,7 @@ impl Belief {
         if mv.is_zero() {
             return Ok(());
         }
-        let layout = Layout::of(self);
-        let mut runs = Runs::new(Plain {
-            src: &self.probs,
-            dst: &mut self.scratch,
-            value: layout.fill,
-        });
-        layout.runs(mv.deltas(), &mut runs);
-        runs.finish();
+        Layout::of(self).translate(mv.deltas(), &self.probs, &mut self.scratch, None);
         let total = kernel::sum(&self.scratch);
         self.commit_scratch(total, false)
     }
@@ -72,6 +65,12 @@ impl Belief {
     /// normaliser of the update as [P000 Eq. 4] defines it, `T = U / S`, is the
     /// one of shifting and then updating (up to rounding).
     ///
+    /// The shifted belief is written into the scratch buffer first
+    /// ([`Layout::translate`]: one copy and the fills, which need no row, so
+    /// they run while the row comes from memory), then `weigh_sum` multiplies
+    /// it by the row in place and returns its sum `U` (one pass); the values
+    /// are those of weighing each copied run from the source.
+    ///
     /// `row` and `mv` must have been checked against the belief. `prefetch` is
     /// given the row first (a replayed row from memory has its cache lines
     /// asked for: [`crate::prefetch::prefetch_lines`]).
@@ -82,8 +81,8 @@ impl Belief {
         &mut self,
         mv: &ClassMove,
         row: &[T],
-        wide: impl Fn(T) -> f64 + Copy,
-        prefetch: impl Fn(&[T]) + Copy,
+        prefetch: impl Fn(&[T]),
+        weigh_sum: impl FnOnce(&mut [f64], &[T]) -> f64,
     ) -> Result<f64> {
         debug_assert!(!mv.is_zero() && mv.n_axes() == self.n_axes);
         debug_assert_eq!(row.len(), self.probs.len());
@@ -91,28 +90,16 @@ impl Belief {
             // The location sums of the belief (the buffer is free until the next commit).
             kernel::location_sums(&self.probs, &mut self.marginals.location);
         }
+        prefetch(row);
         let layout = Layout::of(self);
-        let (probs, scratch, location) = (&self.probs, &mut self.scratch, &self.marginals.location);
-        let shifted_mass = crate::simd::dispatch(
-            #[inline(always)]
-            || {
-                prefetch(row);
-                let mut runs = Runs::new(Weighed {
-                    src: probs,
-                    row,
-                    out: scratch,
-                    value: layout.fill,
-                    wide,
-                    n_id: layout.n_id,
-                    location,
-                    copied: [0.0; 8],
-                    filled: 0,
-                });
-                layout.runs(mv.deltas(), &mut runs);
-                runs.finish().shifted_mass()
-            },
+        let shifted = layout.translate(
+            mv.deltas(),
+            &self.probs,
+            &mut self.scratch,
+            Some(&self.marginals.location),
         );
-        let total = kernel::sum(&self.scratch);
+        let shifted_mass = shifted.mass(layout.fill);
+        let total = weigh_sum(&mut self.scratch, row);
         let normaliser = total / shifted_mass;
         if !(normaliser.is_finite()
             && normaliser >= f64::MIN_POSITIVE
@@ -152,18 +139,33 @@ impl Layout {
         }
     }
 
-    /// Emits the shifted belief by the non-zero move `d` as runs in ascending
-    /// target order, each written once: copies `dst[at..at + len] =
-    /// src[from..from + len]` and fills with `1/N` [P000 Eq. 10]. Every `at`,
-    /// `from` and `len` is a multiple of `N_id` (whole locations).
+    /// Writes the belief `src` shifted by the non-zero move `d` [P000 Eq. 10]
+    /// into `dst`, every entry: `dst` at target class `c` is `src` at `c - d`,
+    /// or the fill `1/N` where `c - d` lies outside the grid. With the
+    /// location marginal of `src`, the copied mass is summed too (per grid
+    /// slab of the innermost moved axis, each in 8 lanes with the tail padded
+    /// by `+0.0`).
     ///
-    /// The axes inside the innermost moved axis `k` are copied whole, so the
-    /// grid is walked in slabs of axis `k` (one per combination of the axes
-    /// before it: a single slab for a move along the outermost axis, one per
-    /// row for a move along the last), each a fill, one copy and a fill.
+    /// [P000 Eq. 10] is a translation: every copied entry moves by one offset, so
+    /// the copies are one `copy_from_slice` from the first copied entry to the
+    /// end of the last; then the fills are written over it. The grid is
+    /// walked in slabs of the innermost moved axis `k` (one per combination of
+    /// the axes before it: a single slab for a move along the outermost axis,
+    /// one per row for a move along the last): a slab inside the copied box
+    /// gets a fill before and after its copy, a slab outside it one fill.
     #[inline(always)]
-    fn runs(&self, d: &[i64], sink: &mut impl RunSink) {
+    fn translate(
+        &self,
+        d: &[i64],
+        src: &[f64],
+        dst: &mut [f64],
+        location: Option<&[f64]>,
+    ) -> Shifted {
         let n_id = self.n_id;
+        let mut shifted = Shifted {
+            copied: [0.0; 8],
+            filled: 0,
+        };
         // Target classes on axis `a` whose source `c - d[a]` lies inside it: `lo[a]..hi[a]`.
         let (mut lo, mut hi) = ([0usize; MAX_AXES], [0usize; MAX_AXES]);
         for a in 0..self.n_axes {
@@ -171,28 +173,60 @@ impl Layout {
             hi[a] = clamp_class(self.classes[a] as i128 + i128::from(d[a]), self.classes[a]);
         }
         let k = (0..self.n_axes).rev().find(|&a| d[a] != 0).unwrap_or(0);
+        if (0..=k).any(|a| lo[a] >= hi[a]) {
+            // Every source lies outside the grid.
+            dst.fill(self.fill);
+            shifted.filled = dst.len();
+            return shifted;
+        }
+        // Flat target location of the first class of axis `k` inside the box
+        // in the slab of outer classes `outer`, and the offset of its source.
+        let first_in = |outer: &[usize]| {
+            (0..k).map(|a| outer[a] * self.strides[a]).sum::<usize>() + lo[k] * self.strides[k]
+        };
+        let back: usize = (0..=k)
+            .map(|a| source_class(lo[a], d[a]) * self.strides[a])
+            .sum();
+        let start_loc = first_in(&lo);
+        // `start_loc - back`, the move in flat locations (may be negative).
+        let offset = start_loc as i128 - back as i128;
+        let last: [usize; MAX_AXES] = std::array::from_fn(|a| hi[a].saturating_sub(1));
+        let end = (first_in(&last) + (hi[k] - lo[k]) * self.strides[k]) * n_id;
+        let start = start_loc * n_id;
+        dst[start..end].copy_from_slice(&src[back * n_id..back * n_id + (end - start)]);
         // Entries per step on axis `k`, per slab, and the number of slabs.
         let step = self.strides[k] * n_id;
         let slab = self.classes[k] * step;
         let slabs = self.n_loc * n_id / slab;
+        let (head, copied, tail) = (lo[k] * step, (hi[k] - lo[k]) * step, slab - hi[k] * step);
         let mut outer = [0usize; MAX_AXES];
         for o in 0..slabs {
-            let start = o * slab;
-            // Source flat location of the slab's class 0 on axis `k`, if the axes before it are inside.
-            let mut src = Some(0usize);
-            for a in 0..k {
-                src = src
-                    .filter(|_| (lo[a]..hi[a]).contains(&outer[a]))
-                    .map(|base| base + source_class(outer[a], d[a]) * self.strides[a]);
-            }
-            match src {
-                Some(base) if lo[k] < hi[k] => {
-                    let first = base + source_class(lo[k], d[k]) * self.strides[k];
-                    sink.fill(start, lo[k] * step);
-                    sink.copy(start + lo[k] * step, first * n_id, (hi[k] - lo[k]) * step);
-                    sink.fill(start + hi[k] * step, slab - hi[k] * step);
+            let at = o * slab;
+            if (0..k).all(|a| (lo[a]..hi[a]).contains(&outer[a])) {
+                dst[at..at + head].fill(self.fill);
+                dst[at + head + copied..at + slab].fill(self.fill);
+                shifted.filled += head + tail;
+                if let Some(location) = location {
+                    let from = ((at + head) / n_id) as i128 - offset;
+                    let from = from as usize;
+                    let (chunks, rest) = location[from..from + copied / n_id].as_chunks::<8>();
+                    let acc = &mut shifted.copied;
+                    for c in chunks {
+                        for j in 0..8 {
+                            acc[j] += c[j];
+                        }
+                    }
+                    // The tail padded with zeros, all eight lanes added at once: `x + 0.0`
+                    // is `x` for these non-negative sums, so the bits are those of adding
+                    // the tail alone, and no masked store of the lanes (which a full-width
+                    // reload of them could not forward from, a stall per slab) is left.
+                    for j in 0..8 {
+                        acc[j] += rest.get(j).copied().unwrap_or(0.0);
+                    }
                 }
-                _ => sink.fill(start, slab),
+            } else {
+                dst[at..at + slab].fill(self.fill);
+                shifted.filled += slab;
             }
             for a in (0..k).rev() {
                 outer[a] += 1;
@@ -202,174 +236,35 @@ impl Layout {
                 outer[a] = 0;
             }
         }
+        shifted
     }
 }
 
-/// The source class `c - d` of the target class `c`, which must have one
-/// (`c` in `lo..hi` of [`Layout::runs`], so `|d|` is below the axis length).
-#[inline(always)]
-fn source_class(c: usize, d: i64) -> usize {
-    (c as i128 - i128::from(d)) as usize
-}
-
-/// Where the runs of a shifted belief go.
-trait RunSink {
-    /// `dst[at..at + len] = src[from..from + len]`.
-    fn copy(&mut self, at: usize, from: usize, len: usize);
-    /// `dst[at..at + len] = 1/N`.
-    fn fill(&mut self, at: usize, len: usize);
-}
-
-/// Merges runs into maximal ones before passing them on: consecutive rows
-/// often continue one copy (a move along the outer axes only) or one fill,
-/// so each is written once, not row by row. Runs arrive in ascending `dst`
-/// order and never overlap, so every entry is still written exactly once.
-struct Runs<K> {
-    sink: K,
-    /// Pending copy: `(at, from, len)`.
-    copy: (usize, usize, usize),
-    /// Pending fill: `(at, len)`.
-    fill: (usize, usize),
-}
-
-impl<K: RunSink> Runs<K> {
-    fn new(sink: K) -> Self {
-        Self {
-            sink,
-            copy: (0, 0, 0),
-            fill: (0, 0),
-        }
-    }
-
-    #[inline(always)]
-    fn flush_copy(&mut self) {
-        let (at, from, len) = std::mem::take(&mut self.copy);
-        if len > 0 {
-            self.sink.copy(at, from, len);
-        }
-    }
-
-    #[inline(always)]
-    fn flush_fill(&mut self) {
-        let (at, len) = std::mem::take(&mut self.fill);
-        if len > 0 {
-            self.sink.fill(at, len);
-        }
-    }
-
-    /// Writes the pending runs and returns the sink.
-    #[inline(always)]
-    fn finish(mut self) -> K {
-        self.flush_copy();
-        self.flush_fill();
-        self.sink
-    }
-}
-
-impl<K: RunSink> RunSink for Runs<K> {
-    #[inline(always)]
-    fn copy(&mut self, at: usize, from: usize, len: usize) {
-        let (a, f, l) = self.copy;
-        if l > 0 && a + l == at && f + l == from {
-            self.copy.2 += len;
-        } else if len > 0 {
-            self.flush_copy();
-            self.copy = (at, from, len);
-        }
-    }
-
-    #[inline(always)]
-    fn fill(&mut self, at: usize, len: usize) {
-        let (a, l) = self.fill;
-        if l > 0 && a + l == at {
-            self.fill.1 += len;
-        } else if len > 0 {
-            self.flush_fill();
-            self.fill = (at, len);
-        }
-    }
-}
-
-/// The plain shift: copies and fills into the scratch buffer.
-struct Plain<'a> {
-    src: &'a [f64],
-    dst: &'a mut [f64],
-    value: f64,
-}
-
-impl RunSink for Plain<'_> {
-    fn copy(&mut self, at: usize, from: usize, len: usize) {
-        self.dst[at..at + len].copy_from_slice(&self.src[from..from + len]);
-    }
-
-    fn fill(&mut self, at: usize, len: usize) {
-        self.dst[at..at + len].fill(self.value);
-    }
-}
-
-/// The shift fused into a Bayes update: each run is written already
-/// multiplied by the likelihood row [P000 Eq. 3], and the shifted mass is
-/// summed from the location marginal of the source (8 partial sums).
-struct Weighed<'a, T, W> {
-    src: &'a [f64],
-    row: &'a [T],
-    out: &'a mut [f64],
-    value: f64,
-    wide: W,
-    n_id: usize,
-    /// Location marginal of `src` [P000 Eq. 5].
-    location: &'a [f64],
-    /// Partial sums of the copied source mass.
+/// What [`Layout::translate`] found on the way: the shift's normaliser `S`
+/// without reading the shifted belief again.
+struct Shifted {
+    /// Partial sums (8 lanes) of the copied source mass, from the location
+    /// marginal of the source; zero when none was given.
     copied: [f64; 8],
     /// Number of filled entries.
     filled: usize,
 }
 
-impl<T: Copy, W: Fn(T) -> f64> Weighed<'_, T, W> {
-    /// The shift's normaliser `S`: the copied mass plus `1/N` per filled entry.
+impl Shifted {
+    /// The shift's normaliser `S`: the copied mass plus `fill` (`1/N`) per filled entry.
     #[inline(always)]
-    fn shifted_mass(&self) -> f64 {
+    fn mass(&self, fill: f64) -> f64 {
         let c = &self.copied;
         (((c[0] + c[4]) + (c[1] + c[5])) + ((c[2] + c[6]) + (c[3] + c[7])))
-            + self.value * self.filled as f64
+            + fill * self.filled as f64
     }
 }
 
-impl<T: Copy, W: Fn(T) -> f64> RunSink for Weighed<'_, T, W> {
-    #[inline(always)]
-    fn copy(&mut self, at: usize, from: usize, len: usize) {
-        kernel::weigh(
-            &self.src[from..from + len],
-            &self.row[at..at + len],
-            &mut self.out[at..at + len],
-            &self.wide,
-        );
-        let first = from / self.n_id;
-        let (chunks, tail) = self.location[first..first + len / self.n_id].as_chunks::<8>();
-        let mut acc = self.copied;
-        for c in chunks {
-            for k in 0..8 {
-                acc[k] += c[k];
-            }
-        }
-        // The tail padded with zeros, all eight lanes added at once: `x + 0.0`
-        // is `x` for these non-negative sums, so the bits are those of adding
-        // the tail alone, and no masked store of the lanes (which a full-width
-        // reload of them could not forward from, a stall per run) is left.
-        for k in 0..8 {
-            acc[k] += tail.get(k).copied().unwrap_or(0.0);
-        }
-        self.copied = acc;
-    }
-
-    #[inline(always)]
-    fn fill(&mut self, at: usize, len: usize) {
-        let (out, row) = (&mut self.out[at..at + len], &self.row[at..at + len]);
-        for (o, &l) in out.iter_mut().zip(row) {
-            *o = self.value * (self.wide)(l);
-        }
-        self.filled += len;
-    }
+/// The source class `c - d` of the target class `c`, which must have one
+/// (`c` in `lo..hi` of [`Layout::translate`], so `|d|` is below the axis length).
+#[inline(always)]
+fn source_class(c: usize, d: i64) -> usize {
+    (c as i128 - i128::from(d)) as usize
 }
 
 /// `x` clamped into `0..=classes`.
@@ -383,7 +278,7 @@ mod tests {
 
     use proptest::prelude::*;
 
-    use super::{Layout, RunSink, Runs};
+    use super::Layout;
     use crate::{Belief, FilterError};
 
     fn line(n_loc: usize) -> ClassSpace {
@@ -451,28 +346,6 @@ mod tests {
         assert_eq!(b.probs().iter().filter(|&&p| p == 0.0).count(), 40 - 28 - 1);
     }
 
-    /// Each target entry's source (`Some(from)`) or fill (`None`), as the runs wrote it.
-    struct Record {
-        source: Vec<Option<usize>>,
-        writes: Vec<u32>,
-    }
-
-    impl RunSink for Record {
-        fn copy(&mut self, at: usize, from: usize, len: usize) {
-            for j in 0..len {
-                self.source[at + j] = Some(from + j);
-                self.writes[at + j] += 1;
-            }
-        }
-
-        fn fill(&mut self, at: usize, len: usize) {
-            for j in at..at + len {
-                self.source[j] = None;
-                self.writes[j] += 1;
-            }
-        }
-    }
-
     fn grid(classes: &[usize], n_id: usize) -> ClassSpace {
         let axes = classes
             .iter()
@@ -484,11 +357,12 @@ mod tests {
     }
 
     proptest! {
-        /// The merged runs of any non-zero move write every entry exactly once,
-        /// from the source [P000 Eq. 10] names (`c - d` on every axis) or with
-        /// the fill when that lies outside the grid: exactly, entry by entry.
+        /// The translation of any non-zero move writes every entry from the
+        /// source [P000 Eq. 10] names (`c - d` on every axis) or with the fill
+        /// when that lies outside the grid, exactly, entry by entry; it counts
+        /// the fills and sums the copied mass from the location marginal.
         #[test]
-        fn runs_write_every_entry_once_from_its_eq_10_source(
+        fn translate_writes_every_entry_from_its_eq_10_source(
             classes in prop::collection::vec(1usize..6, 1..=4),
             n_id in 1usize..4,
             raw in prop::collection::vec(-7i64..=7, 4),
@@ -500,13 +374,14 @@ mod tests {
                 d[a] = if a % 2 == 0 { i64::MAX } else { i64::MIN };
             }
             prop_assume!(d.iter().any(|&x| x != 0));
-            let b = Belief::uniform(&s);
-            let layout = Layout::of(&b);
-            let mut runs = Runs::new(Record { source: vec![Some(usize::MAX); s.len()], writes: vec![0; s.len()] });
-            layout.runs(&d, &mut runs);
-            let got = runs.finish();
-            prop_assert!(got.writes.iter().all(|&w| w == 1), "{:?}", got.writes);
+            let layout = Layout::of(&Belief::uniform(&s));
+            // Distinct integers: each entry names its source, and sums of them are exact.
+            let src: Vec<f64> = (1..=s.len()).map(|j| j as f64).collect();
+            let location: Vec<f64> = src.chunks(n_id).map(|c| c.iter().sum()).collect();
+            let mut dst = vec![f64::NAN; s.len()];
+            let shifted = layout.translate(&d, &src, &mut dst, Some(&location));
             let grid = s.location();
+            let (mut filled, mut mass) = (0, 0.0);
             for l in 0..grid.len() {
                 let mut source = Some(0usize);
                 for a in 0..classes.len() {
@@ -517,9 +392,20 @@ mod tests {
                         .map(|base| base + from as usize * grid.stride(a));
                 }
                 for i in 0..n_id {
-                    prop_assert_eq!(got.source[l * n_id + i], source.map(|f| f * n_id + i), "location {}", l);
+                    let want = source.map_or(layout.fill, |f| src[f * n_id + i]);
+                    prop_assert_eq!(dst[l * n_id + i].to_bits(), want.to_bits(), "location {} identity {}", l, i);
+                    filled += usize::from(source.is_none());
+                    mass += want;
                 }
             }
+            prop_assert_eq!(shifted.filled, filled);
+            prop_assert!((shifted.mass(layout.fill) - mass).abs() <= 1e-12 * mass, "{} vs {}", shifted.mass(layout.fill), mass);
+            // Without the marginal nothing is summed but the fills are still counted.
+            let mut again = vec![f64::NAN; s.len()];
+            let bare = layout.translate(&d, &src, &mut again, None);
+            prop_assert_eq!(bare.filled, filled);
+            prop_assert_eq!(bare.copied, [0.0; 8]);
+            prop_assert!(again.iter().zip(&dst).all(|(a, b)| a.to_bits() == b.to_bits()));
         }
     }
 

@@ -71,7 +71,12 @@ impl Belief {
         if mv.is_zero() {
             return self.weigh_log_row(log_lik, max);
         }
-        let total = self.weigh_shifted(mv, log_lik, |l| exp_nonpos(l - max), |_| {})?;
+        let total = self.weigh_shifted(
+            mv,
+            log_lik,
+            |_| {},
+            |xs, row| kernel::weigh_sum_in_place(xs, row, |l| exp_nonpos(l - max)),
+        )?;
         Ok(total.ln() + max)
     }
 
@@ -89,7 +94,12 @@ impl Belief {
         if mv.is_zero() {
             return self.weigh_lik_row(lik);
         }
-        let total = self.weigh_shifted(mv, lik, |l| l, |_| {})?;
+        let total = self.weigh_shifted(
+            mv,
+            lik,
+            |_| {},
+            |xs, row| kernel::weigh_sum_in_place(xs, row, |l| l),
+        )?;
         Ok(total.ln())
     }
 
