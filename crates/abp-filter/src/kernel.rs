@@ -154,19 +154,21 @@ pub(crate) fn weigh_linear_f32(prior: &[f64], lik: &[f32], out: &mut [f64]) -> f
         lik,
         out,
     })
+    .0
 }
 
 /// [`weigh_linear_f32`]'s pass compiled for the instruction set `simd`
 /// (AVX-512, AVX2 or baseline), whatever this CPU prefers, from `prior` or
-/// (`None`) in place as [`weigh_linear_f32_in_place`]: the tests check that
-/// each gives the bits of the two-pass reference.
+/// (`None`) in place as [`weigh_linear_f32_in_place`] (the prior's sum is
+/// then the second value, else 0): the tests check that each gives the bits
+/// of the two-pass reference.
 #[cfg(test)]
 pub(crate) fn weigh_linear_f32_on<S: crate::simd::Widen>(
     simd: S,
     prior: Option<&[f64]>,
     lik: &[f32],
     out: &mut [f64],
-) -> f64 {
+) -> (f64, f64) {
     use crate::simd::WidenOp;
     simd.vectorize(
         #[inline(always)]
@@ -174,7 +176,8 @@ pub(crate) fn weigh_linear_f32_on<S: crate::simd::Widen>(
     )
 }
 
-/// [`weigh_linear_f32`]'s pass.
+/// [`weigh_linear_f32`]'s pass: the sum of the products and, weighed in
+/// place, the sum of the prior (else 0), each in [`sum`]'s order.
 struct WeighSum<'a> {
     /// `None`: `out` holds the prior and is weighed in place.
     prior: Option<&'a [f64]>,
@@ -183,10 +186,10 @@ struct WeighSum<'a> {
 }
 
 impl crate::simd::WidenOp for WeighSum<'_> {
-    type Output = f64;
+    type Output = (f64, f64);
 
     #[inline(always)]
-    fn run<S: crate::simd::Widen>(self, simd: S) -> f64 {
+    fn run<S: crate::simd::Widen>(self, simd: S) -> (f64, f64) {
         const {
             assert!(
                 LANES.is_multiple_of(S::F64_LANES),
@@ -200,7 +203,7 @@ impl crate::simd::WidenOp for WeighSum<'_> {
         let (lik_chunks, lik_tail) = lik.as_chunks::<LANES>();
         let mut lanes = [0.0; LANES];
         let (acc, _) = S::as_mut_simd_f64s(&mut lanes);
-        match self.prior {
+        let prior_total = match self.prior {
             Some(prior) => {
                 let (prior_chunks, prior_tail) = prior[..n].as_chunks::<LANES>();
                 for ((o, p), l) in out_chunks.iter_mut().zip(prior_chunks).zip(lik_chunks) {
@@ -212,19 +215,27 @@ impl crate::simd::WidenOp for WeighSum<'_> {
                     }
                 }
                 weigh(prior_tail, lik_tail, out_tail, f64::from);
+                0.0
             }
             None => {
+                let mut prior_lanes = [0.0; LANES];
+                let (prior_acc, _) = S::as_mut_simd_f64s(&mut prior_lanes);
                 for (o, l) in out_chunks.iter_mut().zip(lik_chunks) {
                     let (o, _) = S::as_mut_simd_f64s(o);
-                    for (j, (a, o)) in acc.iter_mut().zip(o).enumerate() {
+                    for (j, ((a, b), o)) in
+                        acc.iter_mut().zip(prior_acc.iter_mut()).zip(o).enumerate()
+                    {
+                        *b = simd.add_f64s(*b, *o);
                         *o = simd.mul_f64s(*o, simd.widen(&l[j * S::F64_LANES..]));
                         *a = simd.add_f64s(*a, *o);
                     }
                 }
+                let prior_total = fold_lanes(prior_lanes, out_tail);
                 weigh_in_place(out_tail, lik_tail, f64::from);
+                prior_total
             }
-        }
-        fold_lanes(lanes, out_tail)
+        };
+        (fold_lanes(lanes, out_tail), prior_total)
     }
 }
 
@@ -250,25 +261,26 @@ pub(crate) fn weigh_in_place<T: Copy>(xs: &mut [f64], lik: &[T], wide: impl Fn(T
     }
 }
 
-/// `xs[n] *= wide(lik[n])`; returns the sum of `xs` (by [`sum`]): the
-/// product and normaliser of [P000 Eqs. 3-4] for a prior already in `xs` (a
-/// shifted belief).
+/// `xs[n] *= wide(lik[n])`; returns the sums (by [`sum`]) of `xs` after and
+/// before: the normaliser of [P000 Eqs. 3-4] for a prior already in `xs` (a
+/// shifted belief) and the prior's own mass (the shift's normaliser).
 pub(crate) fn weigh_sum_in_place<T: Copy>(
     xs: &mut [f64],
     lik: &[T],
     wide: impl Fn(T) -> f64,
-) -> f64 {
+) -> (f64, f64) {
+    let prior_total = sum(xs);
     dispatch(
         #[inline(always)]
         || weigh_in_place(xs, lik, wide),
     );
-    sum(xs)
+    (sum(xs), prior_total)
 }
 
 /// [`weigh_linear_f32`] with the prior in `xs`, weighed in place: the same
-/// bits as [`weigh_sum_in_place`] in one pass (no prefetch: the caller asks
-/// for the row first).
-pub(crate) fn weigh_linear_f32_in_place(xs: &mut [f64], lik: &[f32]) -> f64 {
+/// bits as [`weigh_sum_in_place`] in one pass (both sums gathered while the
+/// products are made; no prefetch: the caller asks for the row first).
+pub(crate) fn weigh_linear_f32_in_place(xs: &mut [f64], lik: &[f32]) -> (f64, f64) {
     crate::simd::dispatch_widen(WeighSum {
         prior: None,
         lik,

@@ -35,18 +35,24 @@ fn bits(xs: &[f64]) -> Vec<u64> {
     xs.iter().map(|x| x.to_bits()).collect()
 }
 
-/// The bits of the total and the output of a weighing pass run from `prior`
-/// (`Some`) and in place (`None`, the prior copied into the output first).
+/// The bits of a weighing pass run from `prior` (`Some`: the total and the
+/// output) and in place (`None`, the prior copied into the output first: the
+/// total, the prior's sum and the output).
+type FromPriorAndInPlace = ((u64, Vec<u64>), (u64, u64, Vec<u64>));
+
 fn both_ways(
     prior: &[f64],
-    pass: impl Fn(Option<&[f64]>, &mut [f64]) -> f64,
-) -> [(u64, Vec<u64>); 2] {
+    pass: impl Fn(Option<&[f64]>, &mut [f64]) -> (f64, f64),
+) -> FromPriorAndInPlace {
     let mut out = vec![0.0; prior.len()];
-    let from_prior = pass(Some(prior), &mut out);
-    let from_prior = (from_prior.to_bits(), bits(&out));
+    let (total, _) = pass(Some(prior), &mut out);
+    let from_prior = (total.to_bits(), bits(&out));
     out.copy_from_slice(prior);
-    let in_place = pass(None, &mut out);
-    [from_prior, (in_place.to_bits(), bits(&out))]
+    let (total, prior_total) = pass(None, &mut out);
+    (
+        from_prior,
+        (total.to_bits(), prior_total.to_bits(), bits(&out)),
+    )
 }
 
 proptest! {
@@ -75,16 +81,18 @@ proptest! {
         kernel::weigh(&prior, &row, &mut body, f64::from);
         let t = kernel::sum_body(&body);
         prop_assert_eq!((t.to_bits(), bits(&body)), (total.to_bits(), bits(&out)));
-        // In place (the prior in the output buffer, as after a shift), dispatched.
+        // In place (the prior in the output buffer, as after a shift), dispatched:
+        // the same products and total, and the prior's sum as `sum` adds it.
+        let in_place = (t.to_bits(), kernel::sum_body(&prior).to_bits(), bits(&body));
         let mut each = prior.clone();
-        let t_in_place = kernel::weigh_linear_f32_in_place(&mut each, &row);
-        prop_assert_eq!((t_in_place.to_bits(), bits(&each)), (t.to_bits(), bits(&body)));
+        let (t_in, p_in) = kernel::weigh_linear_f32_in_place(&mut each, &row);
+        prop_assert_eq!(&(t_in.to_bits(), p_in.to_bits(), bits(&each)), &in_place);
         let mut each = prior.clone();
-        let t_in_place = kernel::weigh_sum_in_place(&mut each, &row, f64::from);
-        prop_assert_eq!((t_in_place.to_bits(), bits(&each)), (t.to_bits(), bits(&body)));
+        let (t_in, p_in) = kernel::weigh_sum_in_place(&mut each, &row, f64::from);
+        prop_assert_eq!(&(t_in.to_bits(), p_in.to_bits(), bits(&each)), &in_place);
         // Every instruction set this CPU has, not only the one dispatch picks,
         // from the prior and in place.
-        let expect = [(t.to_bits(), bits(&body)), (t.to_bits(), bits(&body))];
+        let expect = ((t.to_bits(), bits(&body)), in_place);
         let got = both_ways(&prior, |p, o| kernel::weigh_linear_f32_on(pulp::Scalar::new(), p, &row, o));
         prop_assert_eq!(&got, &expect);
         #[cfg(target_arch = "x86_64")]

@@ -39,7 +39,7 @@ impl Belief {
         if mv.is_zero() {
             return Ok(());
         }
-        Layout::of(self).translate(mv.deltas(), &self.probs, &mut self.scratch, None);
+        Layout::of(self).translate(mv.deltas(), &self.probs, &mut self.scratch);
         let total = kernel::sum(&self.scratch);
         self.commit_scratch(total, false)
     }
@@ -60,16 +60,16 @@ impl Belief {
     /// with the row `lik` (read through `wide`) [P000 Eqs. 3-4] in the passes
     /// of the update alone: `posterior[n] = lik[n] src(n) / U`, with `src(n)`
     /// the shifted-from entry or the fill value `1/N`, and `U = sum_n
-    /// lik[n] src(n)`. The shift's own normaliser `S` (the shifted mass before
-    /// renormalising) is summed from the location marginal, so the returned
-    /// normaliser of the update as [P000 Eq. 4] defines it, `T = U / S`, is the
-    /// one of shifting and then updating (up to rounding).
+    /// lik[n] src(n)`. The returned normaliser of the update as [P000 Eq. 4]
+    /// defines it is `T = U / S`, with `S = sum_n src(n)` the shift's own
+    /// normaliser (the shifted mass before renormalising): the one of shifting
+    /// and then updating (up to rounding).
     ///
     /// The shifted belief is written into the scratch buffer first
     /// ([`Layout::translate`]: one copy and the fills, which need no row, so
     /// they run while the row comes from memory), then `weigh_sum` multiplies
-    /// it by the row in place and returns its sum `U` (one pass); the values
-    /// are those of weighing each copied run from the source.
+    /// it by the row in place and returns `(U, S)` (for the replayed rows in
+    /// one pass: [`kernel::weigh_linear_f32_in_place`]).
     ///
     /// `row` and `mv` must have been checked against the belief. `prefetch` is
     /// given the row first (a replayed row from memory has its cache lines
@@ -82,24 +82,13 @@ impl Belief {
         mv: &ClassMove,
         row: &[T],
         prefetch: impl Fn(&[T]),
-        weigh_sum: impl FnOnce(&mut [f64], &[T]) -> f64,
+        weigh_sum: impl FnOnce(&mut [f64], &[T]) -> (f64, f64),
     ) -> Result<f64> {
         debug_assert!(!mv.is_zero() && mv.n_axes() == self.n_axes);
         debug_assert_eq!(row.len(), self.probs.len());
-        if !self.marginals_valid {
-            // The location sums of the belief (the buffer is free until the next commit).
-            kernel::location_sums(&self.probs, &mut self.marginals.location);
-        }
         prefetch(row);
-        let layout = Layout::of(self);
-        let shifted = layout.translate(
-            mv.deltas(),
-            &self.probs,
-            &mut self.scratch,
-            Some(&self.marginals.location),
-        );
-        let shifted_mass = shifted.mass(layout.fill);
-        let total = weigh_sum(&mut self.scratch, row);
+        Layout::of(self).translate(mv.deltas(), &self.probs, &mut self.scratch);
+        let (total, shifted_mass) = weigh_sum(&mut self.scratch, row);
         let normaliser = total / shifted_mass;
         if !(normaliser.is_finite()
             && normaliser >= f64::MIN_POSITIVE
@@ -141,31 +130,19 @@ impl Layout {
 
     /// Writes the belief `src` shifted by the non-zero move `d` [P000 Eq. 10]
     /// into `dst`, every entry: `dst` at target class `c` is `src` at `c - d`,
-    /// or the fill `1/N` where `c - d` lies outside the grid. With the
-    /// location marginal of `src`, the copied mass is summed too (per grid
-    /// slab of the innermost moved axis, each in 8 lanes with the tail padded
-    /// by `+0.0`).
+    /// or the fill `1/N` where `c - d` lies outside the grid (not yet
+    /// renormalised).
     ///
-    /// [P000 Eq. 10] is a translation: every copied entry moves by one offset, so
-    /// the copies are one `copy_from_slice` from the first copied entry to the
-    /// end of the last; then the fills are written over it. The grid is
+    /// [P000 Eq. 10] is a translation: every copied entry moves by one offset,
+    /// so the copies are one `copy_from_slice` from the first copied entry to
+    /// the end of the last; then the fills are written over it. The grid is
     /// walked in slabs of the innermost moved axis `k` (one per combination of
     /// the axes before it: a single slab for a move along the outermost axis,
     /// one per row for a move along the last): a slab inside the copied box
     /// gets a fill before and after its copy, a slab outside it one fill.
     #[inline(always)]
-    fn translate(
-        &self,
-        d: &[i64],
-        src: &[f64],
-        dst: &mut [f64],
-        location: Option<&[f64]>,
-    ) -> Shifted {
+    fn translate(&self, d: &[i64], src: &[f64], dst: &mut [f64]) {
         let n_id = self.n_id;
-        let mut shifted = Shifted {
-            copied: [0.0; 8],
-            filled: 0,
-        };
         // Target classes on axis `a` whose source `c - d[a]` lies inside it: `lo[a]..hi[a]`.
         let (mut lo, mut hi) = ([0usize; MAX_AXES], [0usize; MAX_AXES]);
         for a in 0..self.n_axes {
@@ -176,57 +153,34 @@ impl Layout {
         if (0..=k).any(|a| lo[a] >= hi[a]) {
             // Every source lies outside the grid.
             dst.fill(self.fill);
-            shifted.filled = dst.len();
-            return shifted;
+            return;
         }
-        // Flat target location of the first class of axis `k` inside the box
-        // in the slab of outer classes `outer`, and the offset of its source.
+        // Flat target location of the first class inside the box on axis `k`
+        // in the slab of outer classes `outer`.
         let first_in = |outer: &[usize]| {
             (0..k).map(|a| outer[a] * self.strides[a]).sum::<usize>() + lo[k] * self.strides[k]
         };
-        let back: usize = (0..=k)
+        // The copies: from the first slab inside the box to the end of the last.
+        let from: usize = (0..=k)
             .map(|a| source_class(lo[a], d[a]) * self.strides[a])
             .sum();
-        let start_loc = first_in(&lo);
-        // `start_loc - back`, the move in flat locations (may be negative).
-        let offset = start_loc as i128 - back as i128;
         let last: [usize; MAX_AXES] = std::array::from_fn(|a| hi[a].saturating_sub(1));
+        let start = first_in(&lo) * n_id;
         let end = (first_in(&last) + (hi[k] - lo[k]) * self.strides[k]) * n_id;
-        let start = start_loc * n_id;
-        dst[start..end].copy_from_slice(&src[back * n_id..back * n_id + (end - start)]);
+        dst[start..end].copy_from_slice(&src[from * n_id..from * n_id + (end - start)]);
         // Entries per step on axis `k`, per slab, and the number of slabs.
         let step = self.strides[k] * n_id;
         let slab = self.classes[k] * step;
         let slabs = self.n_loc * n_id / slab;
-        let (head, copied, tail) = (lo[k] * step, (hi[k] - lo[k]) * step, slab - hi[k] * step);
+        let (head, tail) = (lo[k] * step, hi[k] * step);
         let mut outer = [0usize; MAX_AXES];
         for o in 0..slabs {
             let at = o * slab;
             if (0..k).all(|a| (lo[a]..hi[a]).contains(&outer[a])) {
                 dst[at..at + head].fill(self.fill);
-                dst[at + head + copied..at + slab].fill(self.fill);
-                shifted.filled += head + tail;
-                if let Some(location) = location {
-                    let from = ((at + head) / n_id) as i128 - offset;
-                    let from = from as usize;
-                    let (chunks, rest) = location[from..from + copied / n_id].as_chunks::<8>();
-                    let acc = &mut shifted.copied;
-                    for c in chunks {
-                        for j in 0..8 {
-                            acc[j] += c[j];
-                        }
-                    }
-                    // The tail padded with zeros, all eight lanes added at once: `x + 0.0`
-                    // is `x` for these non-negative sums, so the bits are those of adding
-                    // the tail alone, and no masked store of the lanes (which a full-width
-                    // reload of them could not forward from, a stall per slab) is left.
-                    for j in 0..8 {
-                        acc[j] += rest.get(j).copied().unwrap_or(0.0);
-                    }
-                }
+                dst[at + tail..at + slab].fill(self.fill);
             } else {
                 dst[at..at + slab].fill(self.fill);
-                shifted.filled += slab;
             }
             for a in (0..k).rev() {
                 outer[a] += 1;
@@ -236,27 +190,6 @@ impl Layout {
                 outer[a] = 0;
             }
         }
-        shifted
-    }
-}
-
-/// What [`Layout::translate`] found on the way: the shift's normaliser `S`
-/// without reading the shifted belief again.
-struct Shifted {
-    /// Partial sums (8 lanes) of the copied source mass, from the location
-    /// marginal of the source; zero when none was given.
-    copied: [f64; 8],
-    /// Number of filled entries.
-    filled: usize,
-}
-
-impl Shifted {
-    /// The shift's normaliser `S`: the copied mass plus `fill` (`1/N`) per filled entry.
-    #[inline(always)]
-    fn mass(&self, fill: f64) -> f64 {
-        let c = &self.copied;
-        (((c[0] + c[4]) + (c[1] + c[5])) + ((c[2] + c[6]) + (c[3] + c[7])))
-            + fill * self.filled as f64
     }
 }
 
@@ -359,8 +292,7 @@ mod tests {
     proptest! {
         /// The translation of any non-zero move writes every entry from the
         /// source [P000 Eq. 10] names (`c - d` on every axis) or with the fill
-        /// when that lies outside the grid, exactly, entry by entry; it counts
-        /// the fills and sums the copied mass from the location marginal.
+        /// when that lies outside the grid, exactly, entry by entry.
         #[test]
         fn translate_writes_every_entry_from_its_eq_10_source(
             classes in prop::collection::vec(1usize..6, 1..=4),
@@ -375,13 +307,11 @@ mod tests {
             }
             prop_assume!(d.iter().any(|&x| x != 0));
             let layout = Layout::of(&Belief::uniform(&s));
-            // Distinct integers: each entry names its source, and sums of them are exact.
+            // Distinct integers: each entry names its source.
             let src: Vec<f64> = (1..=s.len()).map(|j| j as f64).collect();
-            let location: Vec<f64> = src.chunks(n_id).map(|c| c.iter().sum()).collect();
             let mut dst = vec![f64::NAN; s.len()];
-            let shifted = layout.translate(&d, &src, &mut dst, Some(&location));
+            layout.translate(&d, &src, &mut dst);
             let grid = s.location();
-            let (mut filled, mut mass) = (0, 0.0);
             for l in 0..grid.len() {
                 let mut source = Some(0usize);
                 for a in 0..classes.len() {
@@ -394,18 +324,8 @@ mod tests {
                 for i in 0..n_id {
                     let want = source.map_or(layout.fill, |f| src[f * n_id + i]);
                     prop_assert_eq!(dst[l * n_id + i].to_bits(), want.to_bits(), "location {} identity {}", l, i);
-                    filled += usize::from(source.is_none());
-                    mass += want;
                 }
             }
-            prop_assert_eq!(shifted.filled, filled);
-            prop_assert!((shifted.mass(layout.fill) - mass).abs() <= 1e-12 * mass, "{} vs {}", shifted.mass(layout.fill), mass);
-            // Without the marginal nothing is summed but the fills are still counted.
-            let mut again = vec![f64::NAN; s.len()];
-            let bare = layout.translate(&d, &src, &mut again, None);
-            prop_assert_eq!(bare.filled, filled);
-            prop_assert_eq!(bare.copied, [0.0; 8]);
-            prop_assert!(again.iter().zip(&dst).all(|(a, b)| a.to_bits() == b.to_bits()));
         }
     }
 
