@@ -57,7 +57,7 @@ impl Belief {
     }
 
     /// The shift by the non-zero move `mv` [P000 Eq. 10] and the Bayes update
-    /// with the row `lik` (read through `wide`) [P000 Eqs. 3-4] in the passes
+    /// with the row `row` (`lik` below) [P000 Eqs. 3-4] in the passes
     /// of the update alone: `posterior[n] = lik[n] src(n) / U`, with `src(n)`
     /// the shifted-from entry or the fill value `1/N`, and `U = sum_n
     /// lik[n] src(n)`. The returned normaliser of the update as [P000 Eq. 4]
